@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+find_package(fmt REQUIRED)
+exofit_module(core
+  SOURCES
+    src/anatomy.cpp
+    src/atomic_file.cpp
+    src/error.cpp
+    src/mesh.cpp
+    src/mesh_validation.cpp
+    src/progress.cpp
+    src/transform.cpp
+    src/units.cpp
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS fmt::fmt)

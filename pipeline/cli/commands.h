@@ -1,0 +1,11 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The exofit subcommands, one registrar each (cli/cmd_<name>.cpp).
+#pragma once
+
+#include "cli_support.h"
+
+namespace exofit::cli {
+
+void addInspectCommand(CLI::App& app, CommandRunner& runner);
+
+}  // namespace exofit::cli

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(pipeline)

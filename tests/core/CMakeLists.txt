@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+exofit_test(core
+  SOURCES
+    anatomy_test.cpp
+    atomic_file_test.cpp
+    mesh_test.cpp
+    mesh_validation_test.cpp
+    transform_test.cpp
+    units_test.cpp
+    ../support/test_meshes.cpp
+  DEPS exofit::core)
