@@ -8,6 +8,7 @@ exofit_module(core
     src/mesh.cpp
     src/mesh_validation.cpp
     src/progress.cpp
+    src/subject_truth.cpp
     src/transform.cpp
     src/units.cpp
   PUBLIC_DEPS Eigen3::Eigen

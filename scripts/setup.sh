@@ -27,7 +27,7 @@ packages=(
   cmake ninja-build g++ pkg-config ccache git
   # libraries (design card)
   libeigen3-dev libpcl-dev libcgal-dev libgmp-dev libmpfr-dev libassimp-dev libopencv-dev
-  libopenvdb-dev libtbb-dev lib3mf-dev libboost-dev libopenmpi-dev zlib1g-dev libssl-dev
+  libopenvdb-dev libtbb-dev lib3mf-dev libboost-dev libopenmpi-dev zlib1g-dev libzip-dev libssl-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3-numpy python3-scipy

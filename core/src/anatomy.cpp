@@ -11,8 +11,9 @@ namespace exofit {
 namespace {
 std::string lowerCase(std::string_view text) {
   std::string out(text);
-  std::ranges::transform(out, out.begin(),
-                         [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
+  std::ranges::transform(out, out.begin(), [](char c) {
+    return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  });
   return out;
 }
 }  // namespace
@@ -28,18 +29,30 @@ std::optional<Side> parseSide(std::string_view text) {
 
 std::string_view landmarkName(LandmarkId id) {
   switch (id) {
-    case LandmarkId::P1: return "P1";
-    case LandmarkId::P2: return "P2";
-    case LandmarkId::P3: return "P3";
-    case LandmarkId::P4: return "P4";
-    case LandmarkId::P4Prime: return "P4prime";
-    case LandmarkId::P5: return "P5";
-    case LandmarkId::P6: return "P6";
-    case LandmarkId::P7: return "P7";
-    case LandmarkId::P8: return "P8";
-    case LandmarkId::P9: return "P9";
-    case LandmarkId::P10: return "P10";
-    case LandmarkId::P11: return "P11";
+    case LandmarkId::P1:
+      return "P1";
+    case LandmarkId::P2:
+      return "P2";
+    case LandmarkId::P3:
+      return "P3";
+    case LandmarkId::P4:
+      return "P4";
+    case LandmarkId::P4Prime:
+      return "P4prime";
+    case LandmarkId::P5:
+      return "P5";
+    case LandmarkId::P6:
+      return "P6";
+    case LandmarkId::P7:
+      return "P7";
+    case LandmarkId::P8:
+      return "P8";
+    case LandmarkId::P9:
+      return "P9";
+    case LandmarkId::P10:
+      return "P10";
+    case LandmarkId::P11:
+      return "P11";
   }
   return "?";
 }
@@ -54,9 +67,12 @@ std::optional<LandmarkId> parseLandmark(std::string_view name) {
 
 std::string_view landmarkSourceName(LandmarkSource source) {
   switch (source) {
-    case LandmarkSource::Detected: return "detected";
-    case LandmarkSource::Override: return "override";
-    case LandmarkSource::Truth: return "truth";
+    case LandmarkSource::Detected:
+      return "detected";
+    case LandmarkSource::Override:
+      return "override";
+    case LandmarkSource::Truth:
+      return "truth";
   }
   return "detected";
 }

@@ -25,8 +25,9 @@ void forEachTriangle(const Mesh& mesh, F&& f) {
 
 double surfaceArea(const Mesh& mesh) {
   double area = 0.0;
-  forEachTriangle(mesh, [&](Eigen::Index, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            const Eigen::Vector3d& c) { area += 0.5 * (b - a).cross(c - a).norm(); });
+  forEachTriangle(mesh,
+                  [&](Eigen::Index, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c) { area += 0.5 * (b - a).cross(c - a).norm(); });
   return area;
 }
 
@@ -36,8 +37,9 @@ double signedVolume(const Mesh& mesh) {
   if (mesh.vertices.rows() == 0) return 0.0;
   const Eigen::Vector3d o = mesh.vertices.row(0);
   double six = 0.0;
-  forEachTriangle(mesh, [&](Eigen::Index, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            const Eigen::Vector3d& c) { six += (a - o).dot((b - o).cross(c - o)); });
+  forEachTriangle(mesh,
+                  [&](Eigen::Index, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c) { six += (a - o).dot((b - o).cross(c - o)); });
   return six / 6.0;
 }
 

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "exofit/core/mesh_validation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdint>
-#include <fmt/format.h>
 #include <numeric>
 #include <unordered_map>
 
@@ -182,8 +183,10 @@ ValidationReport validateMesh(const Mesh& mesh) {
   for (uint32_t f : valid)
     for (int k = 0; k < 3; ++k) {
       int64_t& first = firstFace[static_cast<size_t>(mesh.faces(f, k))];
-      if (first < 0) first = f;
-      else faceSets.unite(static_cast<uint32_t>(first), f);
+      if (first < 0)
+        first = f;
+      else
+        faceSets.unite(static_cast<uint32_t>(first), f);
     }
   {
     std::vector<uint32_t> roots;
@@ -219,9 +222,9 @@ ValidationReport validateMesh(const Mesh& mesh) {
 
 std::optional<Error> fatalDefect(const ValidationReport& report, bool requireManifold) {
   if (report.nonFiniteVertices > 0)
-    return Error{ErrorCode::NonFiniteValue,
-                 fmt::format("{} vertices have NaN or infinite coordinates",
-                             report.nonFiniteVertices)};
+    return Error{
+        ErrorCode::NonFiniteValue,
+        fmt::format("{} vertices have NaN or infinite coordinates", report.nonFiniteVertices)};
   if (report.outOfRangeFaces > 0)
     return Error{ErrorCode::IndexOutOfRange,
                  fmt::format("{} faces reference vertices outside 0..{}", report.outOfRangeFaces,

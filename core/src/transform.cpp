@@ -11,7 +11,8 @@ Rigid3 makeRigid(const Eigen::Matrix3d& targetFromSourceRotation,
   return t;
 }
 
-Rigid3 rotationAbout(const Eigen::Vector3d& centreMm, const Eigen::Vector3d& axis, double angleRad) {
+Rigid3 rotationAbout(const Eigen::Vector3d& centreMm, const Eigen::Vector3d& axis,
+                     double angleRad) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(angleRad, axis.normalized()).toRotationMatrix();
   return makeRigid(r, centreMm - r * centreMm);
 }

@@ -1,38 +1,48 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "exofit/core/units.h"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cctype>
-#include <fmt/format.h>
 #include <string>
 
 namespace exofit {
 
 double millimetresPer(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::Millimetre: return 1.0;
-    case LengthUnit::Centimetre: return 10.0;
-    case LengthUnit::Decimetre: return 100.0;
-    case LengthUnit::Metre: return 1000.0;
+    case LengthUnit::Millimetre:
+      return 1.0;
+    case LengthUnit::Centimetre:
+      return 10.0;
+    case LengthUnit::Decimetre:
+      return 100.0;
+    case LengthUnit::Metre:
+      return 1000.0;
   }
   return 1.0;
 }
 
 std::string_view unitName(LengthUnit unit) {
   switch (unit) {
-    case LengthUnit::Millimetre: return "mm";
-    case LengthUnit::Centimetre: return "cm";
-    case LengthUnit::Decimetre: return "dm";
-    case LengthUnit::Metre: return "m";
+    case LengthUnit::Millimetre:
+      return "mm";
+    case LengthUnit::Centimetre:
+      return "cm";
+    case LengthUnit::Decimetre:
+      return "dm";
+    case LengthUnit::Metre:
+      return "m";
   }
   return "mm";
 }
 
 std::optional<LengthUnit> parseUnit(std::string_view text) {
   std::string lower;
-  for (char c : text) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  for (LengthUnit u : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre,
-                       LengthUnit::Metre})
+  for (char c : text)
+    lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  for (LengthUnit u :
+       {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre, LengthUnit::Metre})
     if (lower == unitName(u)) return u;
   return std::nullopt;
 }

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli_support.h"
 
-#include <cstdio>
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <iostream>
 #include <mutex>
-#include <unistd.h>
 
 #include "exofit/core/atomic_file.h"
 
@@ -52,8 +53,9 @@ ProgressCallback terminalProgress() {
 
 Status refuseToOverwriteInput(const std::string& input, const std::string& output) {
   if (sameFile(input, output))
-    return fail(ErrorCode::InvalidArgument,
-                fmt::format("{}: the output would overwrite the input; choose another path", output));
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("{}: the output would overwrite the input; choose another path", output));
   return {};
 }
 

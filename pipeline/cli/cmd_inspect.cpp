@@ -41,13 +41,15 @@ int runInspect(const InspectOptions& o) {
   const Eigen::AlignedBox3d box = boundingBox(m.mesh.vertices);
   fmt::print("{}\n  format: {} ({})\n  units: {} ({})\n", o.path, io::meshFormatName(m.format),
              m.encoding, unitName(m.units.unit),
-             m.units.inferred ? fmt::format("inferred from extent {:.4g}", m.units.largestExtentInFileUnits)
-                              : std::string("given"));
+             m.units.inferred
+                 ? fmt::format("inferred from extent {:.4g}", m.units.largestExtentInFileUnits)
+                 : std::string("given"));
   if (m.weldedVertices > 0) fmt::print("  welded duplicate vertices: {}\n", m.weldedVertices);
-  fmt::print("  bounding box (mm): [{:.1f}, {:.1f}, {:.1f}] – [{:.1f}, {:.1f}, {:.1f}], size "
-             "{:.1f} × {:.1f} × {:.1f}\n",
-             box.min().x(), box.min().y(), box.min().z(), box.max().x(), box.max().y(),
-             box.max().z(), box.sizes().x(), box.sizes().y(), box.sizes().z());
+  fmt::print(
+      "  bounding box (mm): [{:.1f}, {:.1f}, {:.1f}] – [{:.1f}, {:.1f}, {:.1f}], size "
+      "{:.1f} × {:.1f} × {:.1f}\n",
+      box.min().x(), box.min().y(), box.min().z(), box.max().x(), box.max().y(), box.max().z(),
+      box.sizes().x(), box.sizes().y(), box.sizes().z());
   fmt::print("{}", validationText(m.report));
   return kExitOk;
 }

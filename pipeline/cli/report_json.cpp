@@ -47,18 +47,21 @@ std::string validationText(const ValidationReport& r) {
   auto line = [&](bool defect, const std::string& text) {
     out += fmt::format("  {} {}\n", defect ? "!" : " ", text);
   };
-  line(false, fmt::format("{} vertices, {} faces, {} edges", r.vertexCount, r.faceCount, r.edgeCount));
+  line(false,
+       fmt::format("{} vertices, {} faces, {} edges", r.vertexCount, r.faceCount, r.edgeCount));
   line(r.nonFiniteVertices > 0, fmt::format("non-finite vertices: {}", r.nonFiniteVertices));
-  line(r.outOfRangeFaces > 0, fmt::format("faces with out-of-range indices: {}", r.outOfRangeFaces));
+  line(r.outOfRangeFaces > 0,
+       fmt::format("faces with out-of-range indices: {}", r.outOfRangeFaces));
   line(r.degenerateFaces > 0, fmt::format("degenerate faces: {}", r.degenerateFaces));
   line(r.duplicateFaces > 0, fmt::format("duplicate faces: {}", r.duplicateFaces));
-  line(r.unreferencedVertices > 0, fmt::format("unreferenced vertices: {}", r.unreferencedVertices));
+  line(r.unreferencedVertices > 0,
+       fmt::format("unreferenced vertices: {}", r.unreferencedVertices));
   line(r.nonManifoldEdges > 0, fmt::format("non-manifold edges: {}", r.nonManifoldEdges));
   line(r.nonManifoldVertices > 0, fmt::format("non-manifold vertices: {}", r.nonManifoldVertices));
   line(!r.orientationConsistent,
-       fmt::format("orientation: {}", r.orientationConsistent
-                                          ? std::string("consistent")
-                                          : fmt::format("{} edges inconsistent", r.inconsistentEdges)));
+       fmt::format("orientation: {}", r.orientationConsistent ? std::string("consistent")
+                                                              : fmt::format("{} edges inconsistent",
+                                                                            r.inconsistentEdges)));
   std::string loops = fmt::format("boundary loops (holes): {}", r.boundaryLoops.size());
   for (size_t i = 0; i < r.boundaryLoops.size() && i < 5; ++i)
     loops += fmt::format("{} {:.1f} mm", i == 0 ? ":" : ",", r.boundaryLoops[i].lengthMm);

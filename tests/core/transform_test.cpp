@@ -10,8 +10,8 @@ namespace {
 
 TEST(Transform, CompositionFollowsTheNamingRule) {
   const Rigid3 bodyFromScan = rotationAbout({1, 2, 3}, {0, 0, 1}, 0.7);
-  const Rigid3 scanFromCamera = makeRigid(
-      Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitX()).toRotationMatrix(), {5, 0, -1});
+  const Rigid3 scanFromCamera =
+      makeRigid(Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitX()).toRotationMatrix(), {5, 0, -1});
   const Rigid3 bodyFromCamera = bodyFromScan * scanFromCamera;
   const Eigen::Vector3d p(0.3, -4, 2);
   EXPECT_LT((bodyFromCamera * p - bodyFromScan * (scanFromCamera * p)).norm(), 1e-12);

@@ -42,8 +42,8 @@ TEST(InferUnits, EmptyAndNonFiniteInputs) {
 }
 
 TEST(Units, NamesRoundTrip) {
-  for (LengthUnit u : {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre,
-                       LengthUnit::Metre})
+  for (LengthUnit u :
+       {LengthUnit::Millimetre, LengthUnit::Centimetre, LengthUnit::Decimetre, LengthUnit::Metre})
     EXPECT_EQ(parseUnit(unitName(u)), u);
   EXPECT_EQ(parseUnit("MM"), LengthUnit::Millimetre);
   EXPECT_FALSE(parseUnit("inch").has_value());

@@ -1,1 +1,6 @@
-
+# SPDX-License-Identifier: GPL-3.0-or-later
+find_package(nlohmann_json 3.11 REQUIRED)
+exofit_test(io
+  SOURCES
+    truth_json_test.cpp
+  DEPS exofit::io nlohmann_json::nlohmann_json)

@@ -28,7 +28,8 @@ Mesh uvSphere(double radius, int rings, int segments) {
       f.emplace_back(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
       f.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
     }
-  for (int j = 0; j < segments; ++j) f.emplace_back(south, ring(rings - 1, j + 1), ring(rings - 1, j));
+  for (int j = 0; j < segments; ++j)
+    f.emplace_back(south, ring(rings - 1, j + 1), ring(rings - 1, j));
   Mesh m;
   m.vertices.resize(static_cast<Eigen::Index>(v.size()), 3);
   for (size_t i = 0; i < v.size(); ++i) m.vertices.row(static_cast<Eigen::Index>(i)) = v[i];

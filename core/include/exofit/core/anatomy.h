@@ -3,13 +3,12 @@
 // axes A1–A5 and joint centres (spec §1–2). Positions in mm, directions unit length.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <map>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "exofit/core/transform.h"
 
@@ -37,12 +36,12 @@ struct BodyFrame {
 
 // The method's points (spec §2). P4Prime is the glenohumeral centre P4′.
 enum class LandmarkId { P1, P2, P3, P4, P4Prime, P5, P6, P7, P8, P9, P10, P11 };
-inline constexpr std::array kAllLandmarks{
-    LandmarkId::P1, LandmarkId::P2,  LandmarkId::P3, LandmarkId::P4,
-    LandmarkId::P4Prime, LandmarkId::P5, LandmarkId::P6, LandmarkId::P7,
-    LandmarkId::P8, LandmarkId::P9,  LandmarkId::P10, LandmarkId::P11};
+inline constexpr std::array kAllLandmarks{LandmarkId::P1, LandmarkId::P2,      LandmarkId::P3,
+                                          LandmarkId::P4, LandmarkId::P4Prime, LandmarkId::P5,
+                                          LandmarkId::P6, LandmarkId::P7,      LandmarkId::P8,
+                                          LandmarkId::P9, LandmarkId::P10,     LandmarkId::P11};
 
-std::string_view landmarkName(LandmarkId id);                  // "P1" … "P11", "P4prime"
+std::string_view landmarkName(LandmarkId id);                    // "P1" … "P11", "P4prime"
 std::optional<LandmarkId> parseLandmark(std::string_view name);  // inverse of landmarkName
 
 // Where a landmark's position came from.

@@ -16,29 +16,29 @@ enum class ErrorCode {
   // Bad usage (exit 2): the command line or an option value is wrong.
   InvalidArgument,
   // Bad input (exit 3): a file or its content cannot be used.
-  FileNotFound,        // the path does not exist
-  NotARegularFile,     // a directory, device or socket where a file was expected
-  FileUnreadable,      // permissions or an I/O error
-  EmptyFile,           // zero bytes, or a valid container with no geometry
-  UnsupportedFormat,   // extension or content not recognised
-  TruncatedFile,       // the file ends before its header says it should
-  MalformedFile,       // syntax or structure errors in the content
-  NonFiniteValue,      // NaN or infinity among coordinates or numbers
-  IndexOutOfRange,     // a face or reference points past the end of its array
-  TooFewElements,      // too few vertices, faces or points to be a surface or cloud
-  NonManifoldInput,    // edges shared by more than two faces, or similar topology defects
-  UnitsUndetermined,   // no length unit makes the extent body-sized
-  NotABody,            // the geometry is not a human upper body in the scan posture
-  LandmarkNotFound,    // a landmark the method needs is not supported by the scan
-  SideMismatch,        // the forced side disagrees with the scan
-  InvalidParameters,   // a parameter or device file holds missing, mis-unit or out-of-range values
-  SchemaMismatch,      // a JSON document does not match the expected schema or version
-  MissingData,         // required records (markers, frames, samples) are absent
+  FileNotFound,       // the path does not exist
+  NotARegularFile,    // a directory, device or socket where a file was expected
+  FileUnreadable,     // permissions or an I/O error
+  EmptyFile,          // zero bytes, or a valid container with no geometry
+  UnsupportedFormat,  // extension or content not recognised
+  TruncatedFile,      // the file ends before its header says it should
+  MalformedFile,      // syntax or structure errors in the content
+  NonFiniteValue,     // NaN or infinity among coordinates or numbers
+  IndexOutOfRange,    // a face or reference points past the end of its array
+  TooFewElements,     // too few vertices, faces or points to be a surface or cloud
+  NonManifoldInput,   // edges shared by more than two faces, or similar topology defects
+  UnitsUndetermined,  // no length unit makes the extent body-sized
+  NotABody,           // the geometry is not a human upper body in the scan posture
+  LandmarkNotFound,   // a landmark the method needs is not supported by the scan
+  SideMismatch,       // the forced side disagrees with the scan
+  InvalidParameters,  // a parameter or device file holds missing, mis-unit or out-of-range values
+  SchemaMismatch,     // a JSON document does not match the expected schema or version
+  MissingData,        // required records (markers, frames, samples) are absent
   // Processing failed (exit 4): the input was acceptable but a stage could not finish.
   ProcessingFailed,
-  NumericalFailure,    // a solver or decomposition did not converge
-  PartFailedGate,      // a generated part failed the printability gate
-  OutputWriteFailed,   // an output file or folder could not be written
+  NumericalFailure,   // a solver or decomposition did not converge
+  PartFailedGate,     // a generated part failed the printability gate
+  OutputWriteFailed,  // an output file or folder could not be written
 };
 
 // A failure with its kind and a one-line human message (cause and fix).

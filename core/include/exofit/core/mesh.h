@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Triangle meshes and point clouds: plain data, lengths in millimetres unless a name says otherwise.
+// Triangle meshes and point clouds: plain data, lengths in millimetres unless a name says
+// otherwise.
 #pragma once
 
 #include <Eigen/Core>

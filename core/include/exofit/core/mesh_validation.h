@@ -20,23 +20,23 @@ struct BoundaryLoop {
 struct ValidationReport {
   Eigen::Index vertexCount = 0;
   Eigen::Index faceCount = 0;
-  Eigen::Index nonFiniteVertices = 0;      // vertices with a NaN or infinite coordinate
-  Eigen::Index outOfRangeFaces = 0;        // faces with an index < 0 or ≥ #V
-  Eigen::Index degenerateFaces = 0;        // repeated index or zero area
-  Eigen::Index duplicateFaces = 0;         // faces whose vertex set repeats an earlier face
-  Eigen::Index unreferencedVertices = 0;   // vertices no face uses
-  Eigen::Index edgeCount = 0;              // distinct undirected edges
-  Eigen::Index boundaryEdges = 0;          // edges with one face
-  Eigen::Index nonManifoldEdges = 0;       // edges with three or more faces
-  Eigen::Index nonManifoldVertices = 0;    // vertices whose faces form two or more fans
-  Eigen::Index inconsistentEdges = 0;      // two-face edges traversed the same way by both faces
+  Eigen::Index nonFiniteVertices = 0;       // vertices with a NaN or infinite coordinate
+  Eigen::Index outOfRangeFaces = 0;         // faces with an index < 0 or ≥ #V
+  Eigen::Index degenerateFaces = 0;         // repeated index or zero area
+  Eigen::Index duplicateFaces = 0;          // faces whose vertex set repeats an earlier face
+  Eigen::Index unreferencedVertices = 0;    // vertices no face uses
+  Eigen::Index edgeCount = 0;               // distinct undirected edges
+  Eigen::Index boundaryEdges = 0;           // edges with one face
+  Eigen::Index nonManifoldEdges = 0;        // edges with three or more faces
+  Eigen::Index nonManifoldVertices = 0;     // vertices whose faces form two or more fans
+  Eigen::Index inconsistentEdges = 0;       // two-face edges traversed the same way by both faces
   std::vector<BoundaryLoop> boundaryLoops;  // longest first
   int components = 0;                       // face sets connected through shared vertices
   int eulerCharacteristic = 0;              // V − E + F over referenced vertices
   bool orientationConsistent = true;
-  bool closed = false;                      // no boundary and no non-manifold edge
+  bool closed = false;  // no boundary and no non-manifold edge
   double surfaceAreaMm2 = 0.0;
-  std::optional<double> volumeMm3;          // set when closed and consistently oriented
+  std::optional<double> volumeMm3;  // set when closed and consistently oriented
 };
 
 // Validates topology and geometry of `mesh`. Never fails: faces with out-of-range indices are

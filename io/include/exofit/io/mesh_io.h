@@ -32,11 +32,11 @@ struct MeshReadOptions {
 
 // A mesh as read, in millimetres.
 struct LoadedMesh {
-  Mesh mesh;                  // vertices in mm; STL vertices welded
+  Mesh mesh;  // vertices in mm; STL vertices welded
   MeshFormat format = MeshFormat::Stl;
-  std::string encoding;       // "binary", "ascii" or the container's own word ("glb")
-  UnitInference units;        // the unit used and how it was decided
-  ValidationReport report;    // the door check, in mm
+  std::string encoding;             // "binary", "ascii" or the container's own word ("glb")
+  UnitInference units;              // the unit used and how it was decided
+  ValidationReport report;          // the door check, in mm
   Eigen::Index weldedVertices = 0;  // duplicates merged on import (STL)
 };
 

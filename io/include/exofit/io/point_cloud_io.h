@@ -17,7 +17,7 @@ struct CloudReadOptions {
 };
 
 struct LoadedCloud {
-  PointCloud cloud;  // mm
+  PointCloud cloud;    // mm
   std::string format;  // "ply", "pcd", "xyz", "csv"
   LengthUnit unit = LengthUnit::Millimetre;
 };
