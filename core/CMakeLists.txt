@@ -7,6 +7,7 @@ exofit_module(core
     src/error.cpp
     src/mesh.cpp
     src/mesh_validation.cpp
+    src/part_report.cpp
     src/progress.cpp
     src/subject_truth.cpp
     src/transform.cpp
