@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Geometric queries on triangle meshes that the gate and the interference checks need, done with
+// CGAL's exact predicates and AABB trees: wall and gap thickness by ray casting, self-
+// intersections, and whether two placed solids overlap.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "exofit/core/mesh.h"
+#include "exofit/core/transform.h"
+
+namespace exofit::cadgen {
+
+// Per-face thickness of a closed, outward-oriented mesh, mm. wallMm[f]: along the inward normal
+// from the face's centroid to the first surface it meets (the material's thickness there);
+// gapMm[f]: along the outward normal to the first surface it meets (a slit or gap in the part).
+// +inf where the ray meets nothing.
+struct ThicknessSamples {
+  std::vector<double> wallMm = {};
+  std::vector<double> gapMm = {};
+};
+ThicknessSamples measureThickness(const Mesh& mesh);
+
+// Pairs of faces that intersect other than along a shared edge or vertex (CGAL PMP, exact
+// predicates); nullopt when the faces do not form an edge-manifold, consistently oriented
+// half-edge structure (the test is then not defined).
+std::optional<long long> countSelfIntersections(const Mesh& mesh);
+
+// A solid prepared for repeated overlap tests against other placed solids.
+class CollisionMesh {
+ public:
+  explicit CollisionMesh(const Mesh& mesh);
+  ~CollisionMesh();
+  CollisionMesh(CollisionMesh&&) noexcept;
+  CollisionMesh& operator=(CollisionMesh&&) noexcept;
+
+  // True when the two solids share material: their surfaces intersect or one lies inside the
+  // other. `thisFromOther` places `other`'s mesh in this mesh's frame.
+  bool overlaps(const CollisionMesh& other, const Rigid3& thisFromOther) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace exofit::cadgen

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "exofit/cadgen/part_gate.h"
+
+#include <gtest/gtest.h>
+
+#include "exofit/cadgen/implicit_mesher.h"
+#include "test_meshes.h"
+
+namespace exofit::cadgen {
+namespace {
+
+CheckOutcome outcome(const GateReport& r, GateCriterion c) { return r.check(c)->outcome; }
+
+TEST(PartGate, ClosedBoxPassesEveryCriterion) {
+  const GateReport r = gatePart(test::box(10, 20, 30), {.minWallMm = 9.0});
+  EXPECT_TRUE(r.passed()) << gateText(r);
+  ASSERT_TRUE(r.minWallMm);
+  EXPECT_NEAR(*r.minWallMm, 10.0, 1e-9);  // the box's thinnest direction
+  ASSERT_TRUE(r.volumeMm3);
+  EXPECT_NEAR(*r.volumeMm3, 6000.0, 1e-9);
+}
+
+TEST(PartGate, MissingFaceFailsClosed) {
+  Mesh m = test::box(10, 10, 10);
+  m.faces.conservativeResize(11, 3);
+  const GateReport r = gatePart(m);
+  EXPECT_EQ(outcome(r, GateCriterion::Closed), CheckOutcome::Failed);
+  EXPECT_EQ(outcome(r, GateCriterion::EdgeManifold), CheckOutcome::Passed);
+  EXPECT_EQ(outcome(r, GateCriterion::PositiveVolume), CheckOutcome::Skipped);
+  EXPECT_EQ(r.firstFailure()->criterion, GateCriterion::Closed);
+}
+
+TEST(PartGate, FlippedFaceFailsOrientation) {
+  Mesh m = test::box(10, 10, 10);
+  std::swap(m.faces(3, 1), m.faces(3, 2));
+  const GateReport r = gatePart(m);
+  EXPECT_EQ(outcome(r, GateCriterion::Closed), CheckOutcome::Passed);
+  EXPECT_EQ(outcome(r, GateCriterion::ConsistentOrientation), CheckOutcome::Failed);
+  EXPECT_EQ(r.firstFailure()->criterion, GateCriterion::ConsistentOrientation);
+}
+
+TEST(PartGate, InwardFacesFailPositiveVolume) {
+  Mesh m = test::box(10, 10, 10);
+  m.faces.col(1).swap(m.faces.col(2));
+  const GateReport r = gatePart(m);
+  EXPECT_EQ(outcome(r, GateCriterion::ConsistentOrientation), CheckOutcome::Passed);
+  EXPECT_EQ(outcome(r, GateCriterion::PositiveVolume), CheckOutcome::Failed);
+}
+
+TEST(PartGate, PushedThroughVertexFailsSelfIntersection) {
+  Mesh m = test::box(10, 10, 10);
+  m.vertices.row(6) << 3, 3, -4;  // top corner pushed through the bottom face
+  const GateReport r = gatePart(m);
+  EXPECT_EQ(outcome(r, GateCriterion::NoSelfIntersections), CheckOutcome::Failed);
+  EXPECT_GT(r.selfIntersectingPairs, 0);
+}
+
+TEST(PartGate, TwoPiecesFailSingleComponent) {
+  Mesh b = test::box(5, 5, 5);
+  b.vertices.col(0).array() += 20.0;
+  const GateReport r = gatePart(test::concatenate(test::box(5, 5, 5), b));
+  EXPECT_EQ(outcome(r, GateCriterion::SingleComponent), CheckOutcome::Failed);
+  EXPECT_EQ(r.components, 2);
+}
+
+TEST(PartGate, ThinPlateFailsWallAndResolution) {
+  const GateReport r = gatePart(test::box(20, 20, 0.3), {.minWallMm = 2.0});
+  EXPECT_EQ(outcome(r, GateCriterion::MinimumWall), CheckOutcome::Failed);
+  EXPECT_EQ(outcome(r, GateCriterion::PrinterResolution), CheckOutcome::Failed);
+  EXPECT_NEAR(*r.minWallMm, 0.3, 1e-9);
+}
+
+TEST(PartGate, NarrowSlitFailsResolutionAsAGap) {
+  // A 3 mm block with a 0.2 mm slit cut into it: walls are thick, the slit would fuse shut.
+  const ImplicitSolid solid{.signedDistanceMm =
+                                [](const Eigen::Vector3d& p) {
+                                  const double block = boxDistance(p, Eigen::Vector3d::Zero(),
+                                                                   Eigen::Matrix3d::Identity(),
+                                                                   Eigen::Vector3d(1.5, 1.5, 1.5));
+                                  const double slit = boxDistance(p, Eigen::Vector3d(0, 0, 0.75),
+                                                                  Eigen::Matrix3d::Identity(),
+                                                                  Eigen::Vector3d(0.1, 2, 1));
+                                  return subtract(block, slit);
+                                },
+                            .boundsMm = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1.5),
+                                                            Eigen::Vector3d::Constant(1.5))};
+  const Result<Mesh> mesh = meshImplicit(solid, {.voxelMm = 0.04});
+  ASSERT_TRUE(mesh) << mesh.error().message;
+  const GateReport r = gatePart(*mesh, {.minWallMm = 1.0, .printerResolutionMm = 0.4});
+  EXPECT_EQ(outcome(r, GateCriterion::MinimumWall), CheckOutcome::Passed) << gateText(r);
+  EXPECT_EQ(outcome(r, GateCriterion::PrinterResolution), CheckOutcome::Failed) << gateText(r);
+  EXPECT_NE(r.check(GateCriterion::PrinterResolution)->detail.find("gap"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace exofit::cadgen
