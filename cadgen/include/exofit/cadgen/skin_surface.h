@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The subject's skin as a closed surface for distance queries. A scan has holes (occlusions,
+// crop edges) and may carry debris; parts are offsets of the skin, so the skin must be closed to
+// say which side is the body. Holes are filled (CGAL triangulate-refine-fair), or the scan is
+// wrapped (CGAL alpha_wrap_3) when filling does not give a valid solid; where the scan had
+// skin, the closed surface stays within a measured distance of it.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "exofit/core/error.h"
+#include "exofit/core/mesh.h"
+
+namespace exofit::cadgen {
+
+// How the scan is closed.
+enum class SkinClosure {
+  Auto,       // keep a closed scan; else fill holes; alpha-wrap when filling gives no valid solid
+  FillHoles,  // fill every hole; fail when the result is not a valid solid
+  AlphaWrap,  // always wrap
+};
+
+struct SkinSurfaceOptions {
+  SkinClosure closure = SkinClosure::Auto;
+  double fairRimMaxMm = 400.0;          // holes with a longer rim are filled refined but not faired
+  double alphaRadiusMm = 2.5;           // alpha wrap: radius of the carving ball (not squared)
+  double wrapOffsetMm = 0.1;            // alpha wrap: how far outside the scan the wrap stays
+  double minPieceAreaFraction = 0.01;   // drop scan pieces with less area than this × the largest
+  long long deviationSamples = 200000;  // scan vertices sampled to measure the closed surface
+};
+
+// How the skin was made and how far it lies from the scan.
+struct SkinReport {
+  std::string method = {};  // "closed scan", "holes filled", "alpha wrap"
+  int holesFilled = 0;
+  double filledRimMm = 0.0;  // total rim length of the filled holes
+  int piecesDropped = 0;     // small disconnected scan pieces removed
+  long long faces = 0;
+  double deviationP95Mm = 0.0;  // distance from scan vertices to the closed skin: p95
+  double deviationMaxMm = 0.0;  // … and maximum
+};
+
+// A closed, outward skin with exact distance queries (CGAL AABB tree; sign from angle-weighted
+// pseudo-normals, exact for closed manifold surfaces). Thread-safe for queries.
+class SkinSurface {
+ public:
+  ~SkinSurface();
+  SkinSurface(SkinSurface&&) noexcept;
+  SkinSurface& operator=(SkinSurface&&) noexcept;
+
+  // Signed distance to the skin, mm: negative inside the body.
+  double signedDistanceMm(const Eigen::Vector3d& pointMm) const;
+  // The skin point nearest to `pointMm`.
+  Eigen::Vector3d closestPointMm(const Eigen::Vector3d& pointMm) const;
+  // Distance along the unit `direction` from `originMm` to the first skin crossing; nullopt
+  // when the ray meets no skin.
+  std::optional<double> rayHitMm(const Eigen::Vector3d& originMm,
+                                 const Eigen::Vector3d& direction) const;
+  const Mesh& mesh() const;  // the closed skin, mm
+  const SkinReport& report() const;
+
+  struct Impl;
+
+ private:
+  explicit SkinSurface(std::unique_ptr<Impl> impl);
+  friend Result<SkinSurface> buildSkinSurface(const Mesh&, const SkinSurfaceOptions&);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Closes `scan` (mm) into a skin. Errors: TooFewElements (nothing usable), ProcessingFailed
+// (FillHoles could not close the scan, or the wrap failed), naming the cause.
+Result<SkinSurface> buildSkinSurface(const Mesh& scan, const SkinSurfaceOptions& options = {});
+
+// The skin's signed distance on a lattice over a box, computed on first use and interpolated
+// trilinearly: a part samples its distance function millions of times, the lattice asks the
+// skin once per node. Away from the skin's exterior medial axis the interpolation error is
+// ≈ spacing²/(8·radius of curvature) (0.004 mm at 1 mm spacing on a 30 mm wrist). Thread-safe.
+class SkinDistanceField {
+ public:
+  // A lattice over `boxMm`; a box with more than 64 M nodes at `spacingMm` gets a coarser
+  // spacing (see spacingMm()).
+  SkinDistanceField(const SkinSurface& skin, const Eigen::AlignedBox3d& boxMm,
+                    double spacingMm = 1.0);
+  ~SkinDistanceField();
+
+  // Interpolated signed distance; exact (uncached) outside the box.
+  double signedDistanceMm(const Eigen::Vector3d& pointMm) const;
+  // The interpolated distance and its gradient (unit length up to interpolation error).
+  std::pair<double, Eigen::Vector3d> distanceAndGradient(const Eigen::Vector3d& pointMm) const;
+  // Where the point projects onto the skin along the distance gradient: p − d·∇d/|∇d|. A
+  // region evaluated there is a footprint on the skin extruded along its normals, so a shell's
+  // rim meets its faces at right angles whatever the region's shape.
+  Eigen::Vector3d footprintMm(const Eigen::Vector3d& pointMm) const;
+  long long exactQueries() const { return queries_.load(); }
+  double spacingMm() const { return spacing_; }
+
+ private:
+  double node(long long i, long long j, long long k) const;
+  const SkinSurface& skin_;
+  Eigen::Vector3d origin_ = {};
+  double spacing_;
+  long long nx_, ny_, nz_;
+  std::unique_ptr<std::atomic<float>[]> values_;
+  mutable std::atomic<long long> queries_{0};
+};
+
+}  // namespace exofit::cadgen

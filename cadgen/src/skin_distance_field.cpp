@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include <cmath>
+#include <limits>
+
+#include "exofit/cadgen/skin_surface.h"
+
+namespace exofit::cadgen {
+
+SkinDistanceField::SkinDistanceField(const SkinSurface& skin, const Eigen::AlignedBox3d& boxMm,
+                                     double spacingMm)
+    : skin_(skin), spacing_(spacingMm) {
+  // The lattice is aligned to multiples of the spacing so that fields of neighbouring parts
+  // agree node for node.
+  // A box too large for the lattice at this spacing gets a coarser one (memory ≤ 256 MB).
+  while ((boxMm.sizes() / spacing_).array().ceil().prod() > 64e6) spacing_ *= 1.25;
+  spacingMm = spacing_;
+  const Eigen::Vector3d lo = (boxMm.min() / spacingMm).array().floor() * spacingMm;
+  const Eigen::Vector3d hi = (boxMm.max() / spacingMm).array().ceil() * spacingMm;
+  origin_ = lo;
+  nx_ = std::llround((hi.x() - lo.x()) / spacingMm) + 1;
+  ny_ = std::llround((hi.y() - lo.y()) / spacingMm) + 1;
+  nz_ = std::llround((hi.z() - lo.z()) / spacingMm) + 1;
+  const long long n = nx_ * ny_ * nz_;
+  values_ = std::make_unique<std::atomic<float>[]>(static_cast<std::size_t>(n));
+  for (long long i = 0; i < n; ++i)
+    values_[std::size_t(i)].store(std::numeric_limits<float>::quiet_NaN(),
+                                  std::memory_order_relaxed);
+}
+
+SkinDistanceField::~SkinDistanceField() = default;
+
+double SkinDistanceField::node(long long i, long long j, long long k) const {
+  std::atomic<float>& slot = values_[std::size_t((i * ny_ + j) * nz_ + k)];
+  float v = slot.load(std::memory_order_relaxed);
+  if (std::isnan(v)) {
+    queries_.fetch_add(1, std::memory_order_relaxed);
+    v = float(skin_.signedDistanceMm(origin_ +
+                                     spacing_ * Eigen::Vector3d(double(i), double(j), double(k))));
+    slot.store(v, std::memory_order_relaxed);
+  }
+  return v;
+}
+
+double SkinDistanceField::signedDistanceMm(const Eigen::Vector3d& p) const {
+  return distanceAndGradient(p).first;
+}
+
+std::pair<double, Eigen::Vector3d> SkinDistanceField::distanceAndGradient(
+    const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d u = (p - origin_) / spacing_;
+  const long long i = static_cast<long long>(std::floor(u.x()));
+  const long long j = static_cast<long long>(std::floor(u.y()));
+  const long long k = static_cast<long long>(std::floor(u.z()));
+  if (i < 0 || j < 0 || k < 0 || i + 1 >= nx_ || j + 1 >= ny_ || k + 1 >= nz_) {
+    queries_.fetch_add(1, std::memory_order_relaxed);
+    const double d = skin_.signedDistanceMm(p);
+    const Eigen::Vector3d q = skin_.closestPointMm(p);
+    const Eigen::Vector3d g = (p - q).norm() > 1e-12
+                                  ? Eigen::Vector3d((p - q).normalized() * (d < 0 ? -1.0 : 1.0))
+                                  : Eigen::Vector3d::UnitZ();
+    return {d, g};
+  }
+  const double x = u.x() - double(i), y = u.y() - double(j), z = u.z() - double(k);
+  double c[2][2][2];
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int e = 0; e < 2; ++e) c[a][b][e] = node(i + a, j + b, k + e);
+  auto lerp = [](double lo, double hi, double t) { return lo + (hi - lo) * t; };
+  // Trilinear value and its exact derivative inside the cell.
+  const double c00 = lerp(c[0][0][0], c[1][0][0], x), c10 = lerp(c[0][1][0], c[1][1][0], x);
+  const double c01 = lerp(c[0][0][1], c[1][0][1], x), c11 = lerp(c[0][1][1], c[1][1][1], x);
+  const double c0 = lerp(c00, c10, y), c1 = lerp(c01, c11, y);
+  const double value = lerp(c0, c1, z);
+  const double dx = lerp(lerp(c[1][0][0] - c[0][0][0], c[1][1][0] - c[0][1][0], y),
+                         lerp(c[1][0][1] - c[0][0][1], c[1][1][1] - c[0][1][1], y), z);
+  const double dy = lerp(c10 - c00, c11 - c01, z);
+  const double dz = c1 - c0;
+  return {value, Eigen::Vector3d(dx, dy, dz) / spacing_};
+}
+
+Eigen::Vector3d SkinDistanceField::footprintMm(const Eigen::Vector3d& p) const {
+  const auto [d, g] = distanceAndGradient(p);
+  const double len = g.norm();
+  return len > 1e-9 ? Eigen::Vector3d(p - d * g / len) : p;
+}
+
+}  // namespace exofit::cadgen
