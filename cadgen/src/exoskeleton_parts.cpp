@@ -1,0 +1,361 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "exofit/cadgen/exoskeleton_parts.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "exofit/cadgen/scissors_parts.h"
+#include "exofit/cadgen/sliding_ring.h"
+#include "joint_stack.h"
+#include "part_model.h"
+
+namespace exofit::cadgen {
+
+namespace {
+
+using namespace detail;
+using std::numbers::pi;
+
+Vec perpendicular(const Vec& v, const Vec& axis) { return (v - v.dot(axis) * axis).normalized(); }
+
+// The outermost skin point on the ray from far along `out` back toward `p`.
+std::optional<Vec> skinAlong(const SkinSurface& skin, const Vec& p, const Vec& out) {
+  const Vec origin = p + 400.0 * out;
+  const std::optional<double> hit = skin.rayHitMm(origin, -out);
+  if (!hit) return std::nullopt;
+  return origin - *hit * out;
+}
+
+// Points on the skin along the straight line a → b, each pushed out along `out`.
+std::vector<Vec> straightSkinPath(const SkinSurface& skin, const Vec& a, const Vec& b,
+                                  const Vec& out, int samples = 20) {
+  std::vector<Vec> path{a};
+  for (int i = 1; i < samples; ++i) {
+    const Vec q = a + (b - a) * (double(i) / samples);
+    if (const auto s = skinAlong(skin, q, out)) path.push_back(*s);
+  }
+  path.push_back(b);
+  return path;
+}
+
+// 2-D rounded rectangle of half sizes (hx, hy) and corner radius rc.
+double roundedRect(double x, double y, double hx, double hy, double rc) {
+  const double qx = std::abs(x) - (hx - rc), qy = std::abs(y) - (hy - rc);
+  return std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0) - rc;
+}
+
+DistanceFunction boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec& c,
+                        const Vec& half) {
+  Eigen::Matrix3d axes;
+  axes.col(0) = a;
+  axes.col(1) = b;
+  axes.col(2) = c;
+  return [=](const Vec& p) { return boxDistance(p, centre, axes, half); };
+}
+
+// A C-shaped band around a limb axis, drawn on the skin: axial window, angular coverage
+// centred on `centreDir`, corners rounded.
+LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
+                        double widthMm, double coverageRad, double innerMm) {
+  return [=](const Vec& q) {
+    const double axial = std::abs((q - axisPoint).dot(axisDir)) - 0.5 * widthMm;
+    const double around = wedgeDistance(q, axisPoint, axisDir, centreDir, 0.5 * coverageRad);
+    return LayerSample{intersectRound(axial, around, 6.0), innerMm};
+  };
+}
+
+// Strap slots near both ends of a C-band: through the band, along the limb axis.
+void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint,
+                  const Vec& axisDir, const Vec& centreDir, double widthMm, double coverageRad,
+                  const DeviceDimensions& dims) {
+  const Vec side = axisDir.cross(centreDir);
+  const double at = 0.5 * coverageRad - 12.0 * pi / 180.0;
+  for (double s : {-1.0, 1.0}) {
+    const Vec dir = std::cos(at) * centreDir + s * std::sin(at) * side;
+    const std::optional<Vec> p = skinAlong(skin, axisPoint, dir);
+    if (!p) continue;
+    const Vec tangent = axisDir.cross(dir).normalized();
+    const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
+    if (length <= 4.0) continue;
+    part.cuts.push_back(
+        boxCut(*p, axisDir, tangent, dir, Vec(0.5 * length, 0.5 * dims.slotWidthMm, 20.0)));
+  }
+}
+
+std::vector<Vec> bandSkinPoints(const SkinSurface& skin, const Vec& axisPoint, const Vec& axisDir,
+                                const Vec& centreDir, double widthMm) {
+  std::vector<Vec> pts;
+  const Vec side = axisDir.cross(centreDir);
+  for (double z : {-0.5 * widthMm, 0.0, 0.5 * widthMm})
+    for (int k = 0; k < 24; ++k) {
+      const double a = 2.0 * pi * k / 24.0;
+      const Vec dir = std::cos(a) * centreDir + std::sin(a) * side;
+      if (const auto p = skinAlong(skin, axisPoint + z * axisDir, dir)) pts.push_back(*p);
+    }
+  return pts;
+}
+
+struct Context {
+  const SkinSurface& skin;
+  const PartLayout& layout;
+  const CadgenOptions& o;
+  BodyDirections body;
+  double g, w;
+};
+
+Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
+  PartModel part{.name = "back_plate", .role = "back_plate"};
+  const DeviceDimensions& d = c.o.dimensions;
+  const Vec b0 = j1.station.pointMm, L = c.body.lateral, S = c.body.superior, A = c.body.anterior;
+  const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm,
+               rc = d.backPlateCornerMm;
+  const double g = c.g;
+  part.layers.push_back([=](const Vec& q) {
+    const Vec v = q - b0;
+    const double rect = roundedRect(v.dot(L), v.dot(S), hx, hy, rc);
+    return LayerSample{std::max(rect, v.dot(A) - 60.0), g};
+  });
+  addProximalBoss(part, j1, c.o);
+  for (double s : {-1.0, 1.0}) {
+    const Vec at = b0 + s * (hx - 14.0) * L;
+    if (const auto p = skinAlong(c.skin, at + 100.0 * A, -A))
+      part.cuts.push_back(
+          boxCut(*p, L, S, A, Vec(0.5 * d.slotWidthMm, 0.5 * d.slotLengthMm, 25.0)));
+  }
+  part.boundsMm = boxAround({b0 + hx * L + hy * S, b0 - hx * L - hy * S, b0 + hx * L - hy * S,
+                             b0 - hx * L + hy * S, b0 + (j1.proximalTo + 3.0) * j1.station.outward},
+                            70.0);
+  part.skinFitted = true;
+  part.notes.push_back(
+      fmt::format("J1 boss on A1 where it leaves the back at ({:.1f}, {:.1f}, "
+                  "{:.1f}) mm",
+                  b0.x(), b0.y(), b0.z()));
+  return part;
+}
+
+PartModel linkBetween(const Context& c, std::string name, const JointStack& from,
+                      const JointStack& to, std::vector<Vec> path) {
+  PartModel part{.name = name, .role = name};
+  const double layer = from.distalLayerMm;
+  part.layers.push_back(pathLayer(path, from.bossRadiusMm, layer, to.proximalLayerMm));
+  addDistalBoss(part, from, c.o);
+  addProximalBoss(part, to, c.o);
+  std::vector<Vec> ext = path;
+  ext.push_back(from.station.pointMm + from.distalTo * from.station.outward);
+  ext.push_back(to.station.pointMm + to.proximalTo * to.station.outward);
+  part.boundsMm =
+      boxAround(ext, from.bossRadiusMm + std::max(layer, to.proximalLayerMm) + c.w + 6.0);
+  part.skinFitted = true;
+  return part;
+}
+
+Result<std::vector<PartModel>> serialParts(const Context& c) {
+  const PartLayout& l = c.layout;
+  const Vec A = c.body.anterior, L = c.body.lateral;
+  const Vec gh = l.joints.ghMm, elbow = l.joints.elbowMm, wrist = l.joints.wristMm;
+  const Vec a3 = (elbow - gh).dot(l.axes.a3.direction) >= 0
+                     ? l.axes.a3.direction.normalized()
+                     : Vec(-l.axes.a3.direction.normalized());
+  if (!(l.upperArmHalfThicknessMm > 0.0))
+    return fail(ErrorCode::InvalidParameters,
+                "the upper-arm half-thickness t is missing or zero; the A3 ring needs it");
+
+  auto station = [&](const Axis& axis, const Vec& hint, const char* name) {
+    return stationOnAxis(c.skin, axis, hint, name);
+  };
+  Result<Station> s1 = station(l.axes.a1, -A, "A1");
+  Result<Station> s2 = station(l.axes.a2, -A, "A2");
+  Result<Station> s4 = station(l.axes.a4, L, "A4");
+  Result<Station> s5 = station(l.axes.a5, L, "A5");
+  for (const Result<Station>* s : {&s1, &s2, &s4, &s5})
+    if (!*s) return std::unexpected(s->error());
+
+  const JointStack j1 = planJoint(c.skin, "J1", *s1, c.g, c.o);
+  const JointStack j2 = planJoint(c.skin, "J2", *s2, j1.distalLayerMm, c.o);
+  const JointStack j4 = planJoint(c.skin, "J4", *s4, j2.distalLayerMm, c.o);
+  const JointStack j5 = planJoint(c.skin, "J5", *s5, c.g, c.o);
+
+  std::vector<PartModel> parts;
+  Result<PartModel> plate = backPlate(c, j1);
+  if (!plate) return std::unexpected(plate.error());
+  parts.push_back(std::move(*plate));
+
+  const Vec mid12 = 0.5 * (s1->pointMm + s2->pointMm);
+  parts.push_back(linkBetween(c, "clavicle_link", j1, j2,
+                              straightSkinPath(c.skin, s1->pointMm, s2->pointMm, -A)));
+  (void)mid12;
+  parts.push_back(
+      linkBetween(c, "shoulder_link", j2, j4, skinPath(c.skin, s2->pointMm, s4->pointMm, gh)));
+
+  // The A3 ring at b1 from the GH centre.
+  const double b1 = l.ringPositionMm > 0.0 ? l.ringPositionMm : 0.5 * (elbow - gh).norm();
+  const Vec side4 = perpendicular(s4->pointMm - gh, a3);
+  const Vec side5 = perpendicular(s5->pointMm - gh, a3);
+  SlidingRingDesign ring;
+  ring.centreMm = gh + b1 * a3;
+  ring.axis = a3;
+  ring.splitNormal = side4;
+  ring.innerRadiusMm = l.upperArmHalfThicknessMm + l.ringClearanceMm;
+  ring.outerWidthMm = c.o.dimensions.ringWidthMm;
+  const double zOuter = 0.5 * ring.outerWidthMm, zInner = 0.5 * innerRingWidthMm(ring);
+  double ringSkinClearance = std::numeric_limits<double>::infinity();
+  for (double z : {-zInner, -zOuter, 0.0, zOuter, zInner})
+    for (int k = 0; k < 36; ++k) {
+      const double a = 2.0 * pi * k / 36.0;
+      const Vec u = side4 * std::cos(a) + a3.cross(side4) * std::sin(a);
+      ringSkinClearance =
+          std::min(ringSkinClearance,
+                   c.skin.signedDistanceMm(ring.centreMm + z * a3 + ring.innerRadiusMm * u));
+    }
+  const std::string ringNote = fmt::format(
+      "A3 ring at b1 = {:.1f} mm: inner ring bore {:.1f} mm (t + clearance), outer ring Ø{:.1f} "
+      "mm; the bore clears the skin by {:.1f} mm at least",
+      b1, 2.0 * ring.innerRadiusMm, 2.0 * outerRingOuterRadiusMm(ring), ringSkinClearance);
+
+  {  // upper-arm link: J4 → outer ring, joined to half A of the outer ring
+    const Vec ringTop = ring.centreMm - (zOuter + 2.0) * a3;
+    const std::optional<Vec> end = skinAlong(c.skin, ringTop, side4);
+    if (!end)
+      return fail(ErrorCode::LandmarkNotFound, "no skin under the upper-arm link at the ring");
+    const double radiusThere = (*end - ringTop).norm();
+    const double endLayer = std::max(c.g, outerRingOuterRadiusMm(ring) - c.w - radiusThere);
+    PartModel part{.name = "upper_arm_link", .role = "upper_arm_link"};
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s4->pointMm, *end, side4),
+                                    j4.bossRadiusMm, j4.distalLayerMm, endLayer));
+    addDistalBoss(part, j4, c.o);
+    part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
+    part.boundsMm = boxAround({s4->pointMm, *end, s4->pointMm + j4.distalTo * s4->outward},
+                              j4.bossRadiusMm + j4.distalLayerMm + c.w + 6.0)
+                        .extend(ringBounds(ring));
+    part.skinFitted = true;
+    part.notes.push_back(ringNote);
+    parts.push_back(std::move(part));
+  }
+  {
+    PartModel part{.name = "outer_ring_clamp", .role = "sliding_ring_outer_clamp"};
+    part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterB));
+    part.boundsMm = ringBounds(ring);
+    parts.push_back(std::move(part));
+  }
+  {  // inner cuff ring half A with the cuff link down to J5
+    const Vec ringBottom = ring.centreMm + (zInner - 3.0) * a3;
+    const std::optional<Vec> start = skinAlong(c.skin, ringBottom, side5);
+    if (!start) return fail(ErrorCode::LandmarkNotFound, "no skin under the cuff link at the ring");
+    const double startLayer =
+        std::max(c.g, ring.innerRadiusMm + 0.5 - (*start - ringBottom).norm());
+    PartModel part{.name = "inner_ring", .role = "sliding_ring_inner_cuff"};
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5),
+                                    j5.bossRadiusMm, startLayer, j5.proximalLayerMm));
+    part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerA));
+    addProximalBoss(part, j5, c.o);
+    part.boundsMm = boxAround({*start, s5->pointMm, s5->pointMm + j5.proximalTo * s5->outward},
+                              j5.bossRadiusMm + startLayer + c.w + 6.0)
+                        .extend(ringBounds(ring));
+    part.skinFitted = true;
+    part.notes.push_back(ringNote);
+    if (ringSkinClearance < 0.0)
+      part.notes.push_back(
+          fmt::format("FIT: the inner ring cuts into the arm by {:.1f} mm; raise "
+                      "the ring clearance or check t",
+                      -ringSkinClearance));
+    parts.push_back(std::move(part));
+  }
+  {
+    PartModel part{.name = "inner_ring_clamp", .role = "sliding_ring_inner_clamp"};
+    part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerB));
+    part.boundsMm = ringBounds(ring);
+    parts.push_back(std::move(part));
+  }
+
+  // Forearm: J5 → forearm cuff, and the wrist bracelet at P8.
+  const Vec fa = (wrist - elbow).normalized();
+  const double forearmLength = (wrist - elbow).norm();
+  const Vec sideF = perpendicular(s5->pointMm - elbow, fa);
+  const DeviceDimensions& d = c.o.dimensions;
+  const double coverage = d.cuffCoverageDeg * pi / 180.0;
+  {
+    const Vec cuffCentre = elbow + d.forearmCuffAtFraction * forearmLength * fa;
+    const Vec cuffTop = cuffCentre - (0.5 * d.forearmCuffWidthMm - 2.0) * fa;
+    const std::optional<Vec> end = skinAlong(c.skin, cuffTop, sideF);
+    if (!end)
+      return fail(ErrorCode::LandmarkNotFound, "no skin under the forearm link at the cuff");
+    PartModel part{.name = "forearm_link", .role = "forearm_link_and_cuff"};
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s5->pointMm, *end, sideF),
+                                    j5.bossRadiusMm, j5.distalLayerMm, c.g));
+    part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g));
+    addDistalBoss(part, j5, c.o);
+    addBandSlots(part, c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, d);
+    std::vector<Vec> pts = bandSkinPoints(c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm);
+    pts.push_back(s5->pointMm + j5.distalTo * s5->outward);
+    pts.push_back(s5->pointMm);
+    part.boundsMm = boxAround(pts, j5.bossRadiusMm + j5.distalLayerMm + c.w + 6.0);
+    part.skinFitted = true;
+    parts.push_back(std::move(part));
+  }
+  {
+    PartModel part{.name = "wrist_bracelet", .role = "wrist_bracelet"};
+    part.layers.push_back(bandLayer(wrist, fa, sideF, d.wristBandWidthMm, coverage, c.g));
+    addBandSlots(part, c.skin, wrist, fa, sideF, d.wristBandWidthMm, coverage, d);
+    part.boundsMm =
+        boxAround(bandSkinPoints(c.skin, wrist, fa, sideF, d.wristBandWidthMm), c.g + c.w + 8.0);
+    part.skinFitted = true;
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+}  // namespace
+
+Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
+                              const CadgenOptions& o, const ProgressCallback& progress) {
+  if (o.bearing != "pin") {
+    const Result<Bearing> b = findBearing(o.bearing);
+    if (!b) return std::unexpected(b.error());
+  }
+  if (!(o.clearanceMm >= 0.0) || !(o.thicknessMm > 0.0) || !(o.voxelMm > 0.0))
+    return fail(ErrorCode::InvalidArgument,
+                "clearance must be ≥ 0 mm and thickness and voxel size > 0 mm");
+  const Context c{skin, layout, o, bodyDirections(layout), o.clearanceMm, o.thicknessMm};
+  Result<std::vector<PartModel>> models = serialParts(c);
+  if (!models) return std::unexpected(models.error());
+
+  PartSet set;
+  PartsManifest& m = set.manifest;
+  m.subjectId = layout.subjectId;
+  m.shoulder = o.shoulder == ShoulderKind::Serial ? "serial" : "scissors";
+  m.side = layout.side;
+  m.material = o.material;
+  m.clearanceMm = o.clearanceMm;
+  m.thicknessMm = o.thicknessMm;
+  m.voxelMm = o.voxelMm;
+  m.printerResolutionMm = o.printerResolutionMm;
+  m.skinMethod = skin.report().method;
+  m.skinDeviationP95Mm = skin.report().deviationP95Mm;
+  m.skinDeviationMaxMm = skin.report().deviationMaxMm;
+  for (std::size_t i = 0; i < models->size(); ++i) {
+    const PartModel& model = (*models)[i];
+    if (progress) progress("parts", double(i) / double(models->size()));
+    Result<GeneratedPart> part = realisePart(model, skin, o, o.voxelMm);
+    if (!part) return std::unexpected(part.error());
+    const PartRecord& r = part->record;
+    if (const GateCheck* f = r.gate.firstFailure())
+      m.failures.push_back(fmt::format("{}: {} {}: {}", r.name, gateCriterionName(f->criterion),
+                                       checkOutcomeName(f->outcome), f->detail));
+    else if (r.fit && !r.fit->passed)
+      m.failures.push_back(
+          fmt::format("{}: fit: {:.0f} % of the inner surface within {:.1f} ± "
+                      "{:.1f} mm (needs {:.0f} %)",
+                      r.name, 100.0 * r.fit->fractionWithinTolerance, r.fit->targetGapMm,
+                      r.fit->toleranceMm, 100.0 * r.fit->requiredFraction));
+    for (const std::string& note : r.notes)
+      if (note.rfind("FIT:", 0) == 0) m.failures.push_back(r.name + ": " + note.substr(5));
+    m.parts.push_back(r);
+    set.parts.push_back(std::move(*part));
+  }
+  if (progress) progress("parts", 1.0);
+  return set;
+}
+
+}  // namespace exofit::cadgen

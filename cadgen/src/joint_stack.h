@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Where the joint hardware sits on a subject and what it is: the point where an axis leaves the
+// skin on the side its joint must be (spec §6.1), and the stack of two bosses along the axis —
+// the proximal part's boss with the bearing seat, the distal part's boss with the pin — that the
+// two parts' layers are planned around. Also the skin paths links follow.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "exofit/cadgen/bearing_catalogue.h"
+#include "part_model.h"
+
+namespace exofit::cadgen::detail {
+
+// Lateral (toward the scanned arm), anterior and superior in the scan frame.
+struct BodyDirections {
+  Vec lateral, anterior, superior;
+};
+BodyDirections bodyDirections(const PartLayout& layout);
+
+// Where an axis leaves the body: the skin point and the axis direction pointing outward.
+struct Station {
+  Vec pointMm = {};
+  Vec outward = {};
+};
+// The outermost skin crossing of the axis on the side of `hint`. Error: LandmarkNotFound.
+Result<Station> stationOnAxis(const SkinSurface& skin, const Axis& axis, const Vec& hint,
+                              const std::string& name);
+
+// Axial coordinate τ ≥ 0 from the station where the skin distance along the axis reaches δ.
+double axialAtDistance(const SkinSurface& skin, const Station& s, double distanceMm);
+
+// The two bosses of a joint along its axis.
+struct JointStack {
+  std::string joint = {};  // "J1", …
+  Station station = {};
+  bool pin = false;      // a plain pin instead of a bearing
+  Bearing bearing = {};  // when !pin
+  double pinDiameterMm = 0.0;
+  double bossRadiusMm = 0.0;
+  double proximalLayerMm = 0.0;  // inner surface of the proximal part's layer at the joint
+  double distalLayerMm = 0.0;    // … of the distal part, clearing the proximal boss
+  double throughFrom = 0.0;      // axial start of the through hole
+  double proximalFrom = 0.0, proximalTo = 0.0;  // axial extent of the proximal boss
+  double distalFrom = 0.0, distalTo = 0.0;      // … of the distal boss
+};
+
+// Plans the stack of `joint` on `station` for a proximal layer at `proximalLayerMm`.
+JointStack planJoint(const SkinSurface& skin, const std::string& joint, const Station& station,
+                     double proximalLayerMm, const CadgenOptions& options);
+
+// The proximal part's boss, its cuts (bearing seat and shaft clearance) and bore records.
+void addProximalBoss(PartModel& part, const JointStack& j, const CadgenOptions& o);
+// The distal part's boss, its pin hole and bore record.
+void addDistalBoss(PartModel& part, const JointStack& j, const CadgenOptions& o);
+
+// Points on the skin from `a` to `b`: directions from `centre` interpolated on the sphere, each
+// pushed out to the outermost skin crossing.
+std::vector<Vec> skinPath(const SkinSurface& skin, const Vec& a, const Vec& b, const Vec& centre,
+                          int samples = 24);
+
+// A strip along `path` of half-width `halfWidthMm` whose inner surface ramps linearly (by arc
+// length) from `innerStartMm` to `innerEndMm`.
+LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, double innerStartMm,
+                        double innerEndMm);
+
+// Signed distance to the wedge of half-angle `halfAngleRad` about `axisDir` through `axisPoint`,
+// centred on the direction `centreDir` (⟂ axisDir).
+double wedgeDistance(const Vec& p, const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
+                     double halfAngleRad);
+
+// Bounding box of points, grown by `marginMm`.
+Eigen::AlignedBox3d boxAround(const std::vector<Vec>& points, double marginMm);
+
+}  // namespace exofit::cadgen::detail

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "exofit/cadgen/exoskeleton_parts.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "cylinder_fit.h"
+#include "exofit/cadgen/part_gate.h"
+#include "synthetic_body.h"
+
+namespace exofit::cadgen {
+namespace {
+
+// One part set for the whole suite: building it is the expensive step.
+class ExoskeletonParts : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    subject_ = new test::SyntheticSubject(test::syntheticSubject());
+    Result<SkinSurface> skin = buildSkinSurface(subject_->skin);
+    ASSERT_TRUE(skin) << skin.error().message;
+    skin_ = new SkinSurface(std::move(*skin));
+    Result<PartSet> set = generateParts(*skin_, subject_->layout, {.voxelMm = 1.0});
+    ASSERT_TRUE(set) << set.error().message;
+    set_ = new PartSet(std::move(*set));
+  }
+  static void TearDownTestSuite() {
+    delete set_;
+    delete skin_;
+    delete subject_;
+  }
+  static test::SyntheticSubject* subject_;
+  static SkinSurface* skin_;
+  static PartSet* set_;
+};
+test::SyntheticSubject* ExoskeletonParts::subject_ = nullptr;
+SkinSurface* ExoskeletonParts::skin_ = nullptr;
+PartSet* ExoskeletonParts::set_ = nullptr;
+
+TEST_F(ExoskeletonParts, EveryPartPassesTheGateAndTheFitCheck) {
+  ASSERT_NE(set_, nullptr);
+  std::vector<std::string> names;
+  for (const GeneratedPart& p : set_->parts) {
+    names.push_back(p.record.name);
+    EXPECT_TRUE(p.record.gate.passed()) << p.record.name << "\n" << gateText(p.record.gate);
+    if (p.record.fit) {
+      EXPECT_TRUE(p.record.fit->passed)
+          << p.record.name << ": " << 100 * p.record.fit->fractionWithinTolerance << " % within, mean "
+          << p.record.fit->meanMm << ", p5 " << p.record.fit->p5Mm << ", p95 " << p.record.fit->p95Mm;
+    }
+    EXPECT_GT(p.record.volumeCm3, 1.0) << p.record.name;
+    EXPECT_NEAR(p.record.massG, p.record.volumeCm3 * 1.01, 1e-9);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"back_plate", "clavicle_link", "shoulder_link",
+                                             "upper_arm_link", "outer_ring_clamp", "inner_ring",
+                                             "inner_ring_clamp", "forearm_link", "wrist_bracelet"}));
+  EXPECT_TRUE(set_->manifest.failures.empty()) << set_->manifest.failures.front();
+}
+
+TEST_F(ExoskeletonParts, BoresAreCoaxialWithTheirJointAxes) {
+  ASSERT_NE(set_, nullptr);
+  const cadgen::PartLayout& l = subject_->layout;
+  const std::map<std::string, Axis> axes{
+      {"J1", l.axes.a1}, {"J2", l.axes.a2}, {"J4", l.axes.a4}, {"J5", l.axes.a5}};
+  int checked = 0;
+  for (const GeneratedPart& p : set_->parts)
+    for (const BoreRecord& b : p.record.bores) {
+      const Axis& axis = axes.at(b.joint);
+      // The bore record sits on the joint's axis line …
+      EXPECT_LT(distanceToAxis(axis, b.axis.pointMm), 1e-6) << p.record.name << " " << b.joint;
+      EXPECT_LT(angleBetweenLines(axis.direction, b.axis.direction), 1e-9);
+      // … and the mesh's bore is a cylinder on that line.
+      const double z0 = b.kind == "bearing_seat" ? -b.depthMm : -1e9;
+      const test::CylinderFit fit = test::fitBore(p.mesh, b.axis.pointMm, b.axis.direction,
+                                                  0.5 * b.diameterMm, -1e9, 1e9, 0.25);
+      (void)z0;
+      ASSERT_GT(fit.samples, 20) << p.record.name << " " << b.joint << " " << b.kind;
+      EXPECT_LT(test::axisOffsetMm(fit, b.axis.pointMm, b.axis.direction), 0.1)
+          << p.record.name << " " << b.joint << " " << b.kind;
+      EXPECT_LT(test::axisAngleDeg(fit, b.axis.direction), 0.2)
+          << p.record.name << " " << b.joint << " " << b.kind;
+      EXPECT_NEAR(fit.radiusMm, 0.5 * b.diameterMm, 0.1) << p.record.name << " " << b.kind;
+      ++checked;
+    }
+  EXPECT_GE(checked, 12);  // J1, J2, J4, J5: seat and shaft hole below, pin hole above
+}
+
+}  // namespace
+}  // namespace exofit::cadgen
