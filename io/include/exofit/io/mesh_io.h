@@ -22,33 +22,54 @@ std::string_view meshFormatName(MeshFormat format);  // "stl", "ply", "obj", "of
 // The format named by a path's extension (case-insensitive); nullopt when unknown.
 std::optional<MeshFormat> meshFormatFromPath(const std::filesystem::path& path);
 
+// Which parser reads the formats exofit has a dedicated reader for (binary STL).
+enum class MeshReader {
+  Auto,    // exofit's streaming binary STL reader (see docs/performance.md), libraries otherwise
+  Assimp,  // assimp for every format it reads (for comparisons and benchmarks)
+};
+
 // How unit inference and the door check treat the input.
 struct MeshReadOptions {
-  std::optional<LengthUnit> units;  // nullopt: infer from the body-sized extent
-  bool requireManifold = true;      // refuse non-manifold edges (NonManifoldInput)
-  bool requireBodySize = true;      // refuse extents that fit no unit (UnitsUndetermined);
-                                    // false: keep the file's numbers as mm when nothing fits
+  std::optional<LengthUnit> units;       // nullopt: the file's declared unit or the body-size guess
+  bool requireManifold = true;           // refuse non-manifold edges (NonManifoldInput)
+  bool requireBodySize = true;           // refuse extents that fit no unit (UnitsUndetermined);
+                                         // false: keep the file's numbers as mm when nothing fits
+  MeshReader reader = MeshReader::Auto;  // parser choice for binary STL
 };
+
+// Where the length unit of a read mesh came from.
+enum class UnitSource {
+  Inferred,  // the unit that makes the extent body-sized (core/units.h)
+  Option,    // MeshReadOptions::units (the --units option)
+  File,      // the file states it (3MF unit attribute; glTF is metres by specification)
+  Assumed,   // nothing fits a body and requireBodySize is off: the file's numbers taken as mm
+};
+
+std::string_view unitSourceName(UnitSource source);  // "inferred", "option", "file", "assumed"
 
 // A mesh as read, in millimetres.
 struct LoadedMesh {
-  Mesh mesh;  // vertices in mm; STL vertices welded
+  Mesh mesh;  // vertices in mm, faces triangulated; STL and glTF vertices welded
   MeshFormat format = MeshFormat::Stl;
-  std::string encoding;             // "binary", "ascii" or the container's own word ("glb")
-  UnitInference units;              // the unit used and how it was decided
-  ValidationReport report;          // the door check, in mm
-  Eigen::Index weldedVertices = 0;  // duplicates merged on import (STL)
+  std::string encoding;  // "binary", "ascii", "zip" (3MF), "json" (glTF), "glb"
+  UnitInference units;   // the unit used and the largest extent in file units
+  UnitSource unitSource = UnitSource::Inferred;
+  std::optional<LengthUnit> declaredUnit;  // what the file states, even when not used
+  ValidationReport report;                 // the door check, in mm
+  Eigen::Index weldedVertices = 0;  // vertex records merged at bit-identical positions (STL, glTF)
+  Eigen::Index droppedPrimitives = 0;  // points and line segments in the file, not kept
 };
 
-// Reads STL (ASCII/binary), PLY (ASCII/binary), OBJ, OFF, 3MF, glTF or GLB.
-// Errors (all name the file): FileNotFound, NotARegularFile, FileUnreadable, EmptyFile,
-// UnsupportedFormat, TruncatedFile, MalformedFile, NonFiniteValue, IndexOutOfRange,
-// TooFewElements, NonManifoldInput, UnitsUndetermined.
+// Reads STL (ASCII/binary), PLY (ASCII/binary), OBJ, OFF, 3MF, glTF or GLB; polygons are
+// triangulated. Errors (all messages start with the path): FileNotFound, NotARegularFile,
+// FileUnreadable, EmptyFile, UnsupportedFormat, TruncatedFile, MalformedFile, NonFiniteValue,
+// IndexOutOfRange, TooFewElements, NonManifoldInput, UnitsUndetermined.
 Result<LoadedMesh> readMesh(const std::filesystem::path& path, const MeshReadOptions& options = {});
 
 // Writes `mesh` (mm) atomically in the format of the extension: binary STL, binary PLY (with
 // per-vertex colour when the mesh has it), OBJ, OFF or 3MF (unit millimetre).
-// Errors: UnsupportedFormat, InvalidArgument (empty mesh), OutputWriteFailed.
+// Errors: UnsupportedFormat (other extensions, glTF), InvalidArgument (empty mesh, indices out of
+// range, non-finite coordinates), OutputWriteFailed.
 Status writeMesh(const std::filesystem::path& path, const Mesh& mesh);
 
 }  // namespace exofit::io
