@@ -4,6 +4,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "exofit/io/file_hash.h"
 #include "exofit/io/mesh_io.h"
 #include "report_json.h"
 
@@ -26,25 +27,47 @@ int runInspect(const InspectOptions& o) {
   if (!loaded) return reportError(loaded.error(), o.common);
   const io::LoadedMesh& m = *loaded;
   if (o.common.json) {
-    printJson({{"status", "ok"},
-               {"file", o.path},
-               {"format", std::string(io::meshFormatName(m.format))},
-               {"encoding", m.encoding},
-               {"units", std::string(unitName(m.units.unit))},
-               {"units_inferred", m.units.inferred},
-               {"largest_extent_file_units", m.units.largestExtentInFileUnits},
-               {"welded_vertices", m.weldedVertices},
-               {"bounding_box_mm", boundingBoxJson(m.mesh.vertices)},
-               {"validation", validationJson(m.report)}});
+    const Result<std::string> sha256 = io::sha256File(o.path);
+    if (!sha256) return reportError(sha256.error(), o.common);
+    printJson(
+        {{"status", "ok"},
+         {"file", o.path},
+         {"sha256", *sha256},
+         {"format", std::string(io::meshFormatName(m.format))},
+         {"encoding", m.encoding},
+         {"units", std::string(unitName(m.units.unit))},
+         {"units_inferred", m.units.inferred},
+         {"units_source", std::string(io::unitSourceName(m.unitSource))},
+         {"declared_unit", m.declaredUnit ? nlohmann::json(std::string(unitName(*m.declaredUnit)))
+                                          : nlohmann::json(nullptr)},
+         {"largest_extent_file_units", m.units.largestExtentInFileUnits},
+         {"welded_vertices", m.weldedVertices},
+         {"dropped_primitives", m.droppedPrimitives},
+         {"bounding_box_mm", boundingBoxJson(m.mesh.vertices)},
+         {"validation", validationJson(m.report)}});
     return kExitOk;
   }
   const Eigen::AlignedBox3d box = boundingBox(m.mesh.vertices);
+  std::string unitNote;
+  switch (m.unitSource) {
+    case io::UnitSource::Inferred:
+      unitNote = fmt::format("inferred from extent {:.4g}", m.units.largestExtentInFileUnits);
+      break;
+    case io::UnitSource::Option:
+      unitNote = "given by --units";
+      break;
+    case io::UnitSource::File:
+      unitNote = "declared by the file";
+      break;
+    case io::UnitSource::Assumed:
+      unitNote = "assumed: the extent fits no body";
+      break;
+  }
   fmt::print("{}\n  format: {} ({})\n  units: {} ({})\n", o.path, io::meshFormatName(m.format),
-             m.encoding, unitName(m.units.unit),
-             m.units.inferred
-                 ? fmt::format("inferred from extent {:.4g}", m.units.largestExtentInFileUnits)
-                 : std::string("given"));
+             m.encoding, unitName(m.units.unit), unitNote);
   if (m.weldedVertices > 0) fmt::print("  welded duplicate vertices: {}\n", m.weldedVertices);
+  if (m.droppedPrimitives > 0)
+    fmt::print("  dropped points and line segments: {}\n", m.droppedPrimitives);
   fmt::print(
       "  bounding box (mm): [{:.1f}, {:.1f}, {:.1f}] – [{:.1f}, {:.1f}, {:.1f}], size "
       "{:.1f} × {:.1f} × {:.1f}\n",
@@ -61,11 +84,18 @@ void addInspectCommand(CLI::App& app, CommandRunner& runner) {
   CLI::App* cmd = app.add_subcommand(
       "inspect", "Read a mesh, infer its units and report counts, bounding box and defects");
   cmd->footer(
-      "Formats: STL (ASCII/binary), PLY (ASCII/binary), OBJ, OFF, 3MF, glTF/GLB.\n"
-      "Units: a scan does not store its unit; exofit picks the one of mm/cm/dm/m that makes the\n"
-      "largest extent body-sized (300-2600 mm). Use --units when the guess is wrong.\n"
+      "Formats: STL (ASCII/binary), PLY (ASCII/binary), OBJ, OFF, 3MF, glTF/GLB; polygons are\n"
+      "triangulated, STL and glTF vertices at identical positions welded.\n"
+      "Units: STL, PLY, OBJ and OFF do not store a unit; exofit picks the one of mm/cm/dm/m that\n"
+      "makes the largest extent body-sized (300-2600 mm). 3MF states its unit and glTF is metres;\n"
+      "those are used when they give a body-sized extent. --units overrides all of this.\n"
+      "Report: counts, bounding box (mm), non-finite vertices, out-of-range, degenerate and\n"
+      "duplicate faces, non-manifold edges and vertices, orientation, holes with their lengths,\n"
+      "components, closedness, area (mm^2) and volume (mm^3, when closed).\n"
+      "Refused (exit 3): unreadable or malformed files, NaN coordinates, out-of-range indices,\n"
+      "fewer than 4 vertices or 2 faces, non-manifold edges (unless --allow-non-manifold).\n"
       "Exit codes: 0 ok, 2 bad usage, 3 bad input (the message names the file and the cause).\n"
-      "Example: exofit inspect samples/subject_a.ply --json");
+      "Example: exofit inspect scan.stl --units cm --json\n");
   cmd->add_option("mesh", o->path, "Mesh file to inspect")->required();
   cmd->add_option("--units", o->units, "Length unit of the file")
       ->check(CLI::IsMember({"auto", "mm", "cm", "dm", "m"}))
