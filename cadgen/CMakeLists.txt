@@ -17,6 +17,7 @@ exofit_module(cadgen
     src/fit_check.cpp
     src/implicit_mesher.cpp
     src/joint_stack.cpp
+    src/materials.cpp
     src/mesh_queries.cpp
     src/mesh_repair.cpp
     src/offset_shell.cpp

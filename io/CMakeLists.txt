@@ -22,9 +22,11 @@ exofit_module(io
     src/mesh_io.cpp
     src/mesh_writers.cpp
     src/off_format.cpp
+    src/parts_json.cpp
     src/point_cloud_io.cpp
     src/point_cloud_text.cpp
     src/stl_binary_reader.cpp
+    src/threemf_assembly.cpp
     src/threemf_io.cpp
     src/truth_json.cpp
     src/vertex_welder.cpp

@@ -7,5 +7,7 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addCheckCommand(CLI::App& app, CommandRunner& runner);
+void addCadgenCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli

@@ -9,6 +9,7 @@ exofit_test(io
     file_hash_test.cpp
     mesh_io_bad_input_test.cpp
     mesh_io_test.cpp
+    parts_output_test.cpp
     point_cloud_io_test.cpp
     truth_json_test.cpp
     ../support/test_files.cpp

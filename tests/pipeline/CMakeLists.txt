@@ -2,6 +2,7 @@
 find_package(nlohmann_json 3.11 REQUIRED)
 exofit_test(pipeline
   SOURCES
+    cli_check_test.cpp
     cli_inspect_test.cpp
     ../support/cli_runner.cpp
     ../support/test_files.cpp

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// exofit check PART.stl: the printability gate on any mesh file, criterion by criterion.
+#include <fmt/format.h>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "exofit/cadgen/part_gate.h"
+#include "exofit/io/mesh_io.h"
+#include "exofit/io/parts_json.h"
+
+namespace exofit::cli {
+
+namespace {
+
+struct CheckOptions {
+  std::string path;
+  double minWallMm = 0.0;
+  double printerResolutionMm = 0.4;
+  std::string units = "mm";
+  CommonOptions common;
+};
+
+int runCheck(const CheckOptions& o) {
+  io::MeshReadOptions read;
+  if (o.units != "auto") read.units = parseUnit(o.units);
+  read.requireManifold = false;  // the gate reports non-manifold edges itself
+  read.requireBodySize = false;  // parts are any size
+  const Result<io::LoadedMesh> loaded = io::readMesh(o.path, read);
+  if (!loaded) return reportError(loaded.error(), o.common);
+  const GateReport gate = cadgen::gatePart(
+      loaded->mesh, {.minWallMm = o.minWallMm, .printerResolutionMm = o.printerResolutionMm});
+  const GateCheck* failure = gate.firstFailure();
+  if (o.common.json) {
+    nlohmann::json doc = nlohmann::json::parse(io::gateToJson(gate));
+    doc["status"] = gate.passed() ? "ok" : "failed";
+    doc["file"] = o.path;
+    doc["units"] = std::string(unitName(loaded->units.unit));
+    doc["welded_vertices"] = loaded->weldedVertices;
+    doc["cause"] = failure ? nlohmann::json(std::string(gateCriterionName(failure->criterion)))
+                           : nlohmann::json(nullptr);
+    printJson(doc);
+  } else {
+    fmt::print("{}: {} faces, {} vertices, {}\n", o.path, gate.faceCount, gate.vertexCount,
+               gate.volumeMm3 ? fmt::format("{:.3f} cm³", *gate.volumeMm3 / 1000.0)
+                              : std::string("no enclosed volume"));
+    fmt::print("{}", cadgen::gateText(gate));
+    if (failure)
+      fmt::print("FAILED: {} — {}\n", gateCriterionName(failure->criterion), failure->detail);
+    else
+      fmt::print("passed: printable solid\n");
+  }
+  return gate.passed() ? kExitOk : exitCodeFor(ErrorCode::PartFailedGate);
+}
+
+}  // namespace
+
+void addCheckCommand(CLI::App& app, CommandRunner& runner) {
+  auto o = std::make_shared<CheckOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "check", "Run the printability gate on a mesh file (any STL, PLY, OBJ, OFF or 3MF)");
+  cmd->footer(
+      "Criteria, in order: closed (no boundary edge), edge_manifold, consistent_orientation,\n"
+      "no_self_intersections (CGAL, exact predicates), single_component, positive_volume\n"
+      "(outward faces), minimum_wall (thinnest wall by inward ray casting from every face must\n"
+      "be >= --min-wall) and printer_resolution (no wall, and no slit or gap, thinner than\n"
+      "--printer-resolution). A criterion that cannot be evaluated after an earlier failure is\n"
+      "'skipped'. The mesh is read as mm unless --units says otherwise; STL vertices are welded.\n"
+      "Exit codes: 0 printable, 4 a criterion failed (the cause is named), 3 unreadable file.\n"
+      "Example: exofit check out/parts/back_plate.stl --min-wall 3 --json");
+  cmd->add_option("part", o->path, "Mesh file to check")->required();
+  cmd->add_option("--min-wall", o->minWallMm,
+                  "Minimum wall thickness required, mm (0: report only)")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("0");
+  cmd->add_option("--printer-resolution", o->printerResolutionMm,
+                  "Thinnest wall or gap the printer can make, mm")
+      ->check(CLI::PositiveNumber)
+      ->default_str("0.4");
+  cmd->add_option("--units", o->units, "Length unit of the file (STL stores none)")
+      ->check(CLI::IsMember({"auto", "mm", "cm", "dm", "m"}))
+      ->default_str("mm");
+  addJsonFlag(*cmd, o->common);
+  cmd->callback([o, &runner] { runner = [o] { return runCheck(*o); }; });
+}
+
+}  // namespace exofit::cli

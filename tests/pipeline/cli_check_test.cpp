@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// exofit check on deliberately broken STLs: each defect fails with its own named cause.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "exofit/core/error.h"
+#include "test_files.h"
+
+namespace exofit {
+namespace {
+
+using test::runCli;
+
+std::string fixture(const char* name) { return test::fixture(std::string("cadgen/") + name).string(); }
+
+struct Broken {
+  const char* file;
+  const char* extra;   // an option, or ""
+  const char* cause;   // the first failing criterion
+};
+
+class CheckNamesTheCause : public ::testing::TestWithParam<Broken> {};
+
+TEST_P(CheckNamesTheCause, ExitsFourWithTheCriterion) {
+  const Broken b = GetParam();
+  std::vector<std::string> args{"check", fixture(b.file), "--json"};
+  if (*b.extra) {
+    args.push_back(b.extra);
+    args.push_back("2");
+  }
+  const auto r = runCli(args);
+  EXPECT_EQ(r.exitCode, kExitProcessing) << r.out << r.err;
+  const auto doc = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(doc.is_discarded()) << r.out;
+  EXPECT_EQ(doc["status"], "failed");
+  EXPECT_EQ(doc["cause"], b.cause) << r.out;
+  EXPECT_FALSE(doc["passed"].get<bool>());
+  // The text form names the cause too.
+  args.erase(args.begin() + 2);
+  const auto text = runCli(args);
+  EXPECT_EQ(text.exitCode, kExitProcessing);
+  EXPECT_NE(text.out.find(std::string("FAILED: ") + b.cause), std::string::npos) << text.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Defects, CheckNamesTheCause,
+    ::testing::Values(Broken{"box_missing_face.stl", "", "closed"},
+                      Broken{"box_flipped_face.stl", "", "consistent_orientation"},
+                      Broken{"box_vertex_pushed_through.stl", "", "no_self_intersections"},
+                      Broken{"two_separate_boxes.stl", "", "single_component"},
+                      Broken{"box_inward_faces.stl", "", "positive_volume"},
+                      Broken{"plate_0p3mm_thin_wall.stl", "--min-wall", "minimum_wall"},
+                      Broken{"plate_0p3mm_thin_wall.stl", "", "printer_resolution"}));
+
+TEST(Check, GoodBoxPassesEveryCriterion) {
+  const auto r = runCli({"check", fixture("box_20mm.stl"), "--min-wall", "3", "--json"});
+  EXPECT_EQ(r.exitCode, kExitOk) << r.out << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["status"], "ok");
+  EXPECT_EQ(doc["checks"].size(), 8u);
+  for (const auto& c : doc["checks"]) EXPECT_EQ(c["outcome"], "passed") << c.dump();
+  EXPECT_NEAR(doc["min_wall_mm"].get<double>(), 20.0, 1e-6);
+  EXPECT_NEAR(doc["volume_mm3"].get<double>(), 8000.0, 1e-6);
+}
+
+TEST(Check, UnreadableInputExitsThree) {
+  EXPECT_EQ(runCli({"check", "/no/such/part.stl"}).exitCode, kExitBadInput);
+  EXPECT_EQ(runCli({"check", fixture("box_20mm.stl"), "--min-wall", "-1"}).exitCode, kExitUsage);
+}
+
+}  // namespace
+}  // namespace exofit
