@@ -25,6 +25,7 @@ exofit_module(cadgen
     src/part_model.cpp
     src/scissors_fit.cpp
     src/scissors_mechanism.cpp
+    src/scissors_part_set.cpp
     src/scissors_parts.cpp
     src/skin_distance_field.cpp
     src/skin_surface.cpp

@@ -15,7 +15,8 @@ add_executable(exofit
   cli/cmd_inspect.cpp
   cli/cmd_check.cpp
   cli/cmd_cadgen.cpp
-  cli/part_output.cpp)
+  cli/part_output.cpp
+  cli/ssm_output.cpp)
 target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::cadgen exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)

@@ -47,13 +47,16 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
   j.station = station;
   j.pin = o.bearing == "pin";
   double seatDepth = 0.0;
+  // The boss wall around the bore is the part's wall plus the meshing allowance of the shells
+  // (offset_shell.h), so that the meshed wall still measures ≥ w.
+  const double wall = o.thicknessMm + 0.2 * o.voxelMm;
   if (j.pin) {
     j.pinDiameterMm = o.pinDiameterMm;
-    j.bossRadiusMm = 0.5 * o.pinDiameterMm + o.thicknessMm;
+    j.bossRadiusMm = 0.5 * o.pinDiameterMm + wall;
   } else {
     j.bearing = *findBearing(o.bearing);
     j.pinDiameterMm = j.bearing.boreMm;
-    j.bossRadiusMm = 0.5 * j.bearing.outerDiameterMm + o.thicknessMm;
+    j.bossRadiusMm = 0.5 * j.bearing.outerDiameterMm + wall;
     seatDepth = j.bearing.widthMm;
   }
   const double w = o.thicknessMm;

@@ -45,15 +45,17 @@ TEST_F(ExoskeletonParts, EveryPartPassesTheGateAndTheFitCheck) {
     EXPECT_TRUE(p.record.gate.passed()) << p.record.name << "\n" << gateText(p.record.gate);
     if (p.record.fit) {
       EXPECT_TRUE(p.record.fit->passed)
-          << p.record.name << ": " << 100 * p.record.fit->fractionWithinTolerance << " % within, mean "
-          << p.record.fit->meanMm << ", p5 " << p.record.fit->p5Mm << ", p95 " << p.record.fit->p95Mm;
+          << p.record.name << ": " << 100 * p.record.fit->fractionWithinTolerance
+          << " % within, mean " << p.record.fit->meanMm << ", p5 " << p.record.fit->p5Mm << ", p95 "
+          << p.record.fit->p95Mm;
     }
     EXPECT_GT(p.record.volumeCm3, 1.0) << p.record.name;
     EXPECT_NEAR(p.record.massG, p.record.volumeCm3 * 1.01, 1e-9);
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"back_plate", "clavicle_link", "shoulder_link",
-                                             "upper_arm_link", "outer_ring_clamp", "inner_ring",
-                                             "inner_ring_clamp", "forearm_link", "wrist_bracelet"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"back_plate", "clavicle_link", "shoulder_link",
+                                      "upper_arm_link", "outer_ring_clamp", "inner_ring",
+                                      "inner_ring_clamp", "forearm_link", "wrist_bracelet"}));
   EXPECT_TRUE(set_->manifest.failures.empty()) << set_->manifest.failures.front();
 }
 
@@ -69,17 +71,20 @@ TEST_F(ExoskeletonParts, BoresAreCoaxialWithTheirJointAxes) {
       // The bore record sits on the joint's axis line …
       EXPECT_LT(distanceToAxis(axis, b.axis.pointMm), 1e-6) << p.record.name << " " << b.joint;
       EXPECT_LT(angleBetweenLines(axis.direction, b.axis.direction), 1e-9);
-      // … and the mesh's bore is a cylinder on that line.
-      const double z0 = b.kind == "bearing_seat" ? -b.depthMm : -1e9;
+      // … and the mesh's bore is a cylinder on that line: bearing seats and pin holes are
+      // precision fits (0.1 mm, 0.2°); a shaft clearance hole is a free fit, a few mm long
+      // between the seat's floor and the skin side, checked for position.
       const test::CylinderFit fit = test::fitBore(p.mesh, b.axis.pointMm, b.axis.direction,
                                                   0.5 * b.diameterMm, -1e9, 1e9, 0.25);
-      (void)z0;
-      ASSERT_GT(fit.samples, 20) << p.record.name << " " << b.joint << " " << b.kind;
-      EXPECT_LT(test::axisOffsetMm(fit, b.axis.pointMm, b.axis.direction), 0.1)
-          << p.record.name << " " << b.joint << " " << b.kind;
-      EXPECT_LT(test::axisAngleDeg(fit, b.axis.direction), 0.2)
-          << p.record.name << " " << b.joint << " " << b.kind;
-      EXPECT_NEAR(fit.radiusMm, 0.5 * b.diameterMm, 0.1) << p.record.name << " " << b.kind;
+      const std::string what = p.record.name + " " + b.joint + " " + b.kind;
+      ASSERT_GT(fit.samples, 20) << what;
+      const bool precision = b.kind != "shaft_clearance";
+      EXPECT_LT(test::axisOffsetMm(fit, b.axis.pointMm, b.axis.direction), precision ? 0.1 : 0.4)
+          << what;
+      if (precision) {
+        EXPECT_LT(test::axisAngleDeg(fit, b.axis.direction), 0.2) << what;
+      }
+      EXPECT_NEAR(fit.radiusMm, 0.5 * b.diameterMm, 0.1) << what;
       ++checked;
     }
   EXPECT_GE(checked, 12);  // J1, J2, J4, J5: seat and shaft hole below, pin hole above

@@ -33,10 +33,11 @@ TEST(ScissorsMechanism, PrototypeLimitsFromTheFormulas) {
 }
 
 TEST(ScissorsMechanism, JointsKeepTheLinkArcsInEveryPose) {
-  const Result<ScissorsLayout> l = layoutScissors(design(30, 6, 3));
+  const Result<ScissorsLayout> l = layoutScissors(design(28, 6, 3));
   ASSERT_TRUE(l) << l.error().message;
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> any(-pi, pi), pitch(20 * kDeg, 170 * kDeg);
+  // Any pitch the ideal mechanism reaches: below full stretch 2αn = 168°.
+  std::uniform_real_distribution<double> any(-pi, pi), pitch(5 * kDeg, 167 * kDeg);
   for (int trial = 0; trial < 50; ++trial) {
     const ScissorsPose pose{any(rng), pitch(rng), any(rng)};
     const std::vector<Eigen::Vector3d> dirs = jointDirections(*l, pose);

@@ -26,14 +26,16 @@ double smoothUnion(double a, double b, double k) {
 }  // namespace
 
 SyntheticSubject syntheticSubject(double voxelMm) {
-  const double s = std::sin(35.0 * std::numbers::pi / 180.0), c = std::cos(35.0 * std::numbers::pi / 180.0);
+  const double s = std::sin(35.0 * std::numbers::pi / 180.0),
+               c = std::cos(35.0 * std::numbers::pi / 180.0);
   const Vec gh(185, 0, 460);
   const Vec a3(s, 0, -c);
   const Vec elbow = gh + 290.0 * a3;
   const Vec wrist = elbow + Vec(0, 250, 0);
   const auto body = [=](const Vec& p) {
-    double f = cadgen::boxDistance(p, Vec(0, 0, 375), Eigen::Matrix3d::Identity(),
-                                   Vec(110, 45, 165)) - 60.0;
+    double f =
+        cadgen::boxDistance(p, Vec(0, 0, 375), Eigen::Matrix3d::Identity(), Vec(110, 45, 165)) -
+        60.0;
     f = smoothUnion(f, capsule(p, Vec(0, 0, 520), Vec(0, 0, 620), 55, 52), 25.0);
     f = smoothUnion(f, (p - gh).norm() - 52.0, 25.0);
     f = smoothUnion(f, capsule(p, gh, elbow, 46, 40), 20.0);
@@ -51,11 +53,11 @@ SyntheticSubject syntheticSubject(double voxelMm) {
   l.subjectId = "synthetic_right";
   l.side = Side::Right;
   const Vec y = Vec::UnitY();
-  l.axes.a1 = {Vec(25, 100, 455), y};               // through the SC bulge, ⟂ coronal plane
-  l.axes.a2 = {Vec(165, 0, 440), y};                // through P4, ⟂ coronal plane
-  l.axes.a3 = {gh, a3};                             // GH → elbow
-  l.axes.a4 = {gh, y.cross(a3).normalized()};       // ⟂ A2 and A3 through GH
-  l.axes.a5 = {elbow, a3.cross(y).normalized()};    // ⟂ the shoulder rotation plane
+  l.axes.a1 = {Vec(25, 100, 455), y};             // through the SC bulge, ⟂ coronal plane
+  l.axes.a2 = {Vec(165, 0, 440), y};              // through P4, ⟂ coronal plane
+  l.axes.a3 = {gh, a3};                           // GH → elbow
+  l.axes.a4 = {gh, y.cross(a3).normalized()};     // ⟂ A2 and A3 through GH
+  l.axes.a5 = {elbow, a3.cross(y).normalized()};  // ⟂ the shoulder rotation plane
   l.joints.scMm = Vec(25, 85, 455);
   l.joints.ghMm = gh;
   l.joints.elbowMm = elbow;

@@ -86,6 +86,20 @@ Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
                               const CadgenOptions& options = {},
                               const ProgressCallback& progress = {});
 
+// The scissors mechanism's links and mounts alone (`exofit ssm --out`): meshed at `voxelMm` in
+// the mechanism frame at `pose`, gated (wall = design.minWallMm), and checked for interference
+// across θ2 both by the angular model and on the meshes (manifest.scissors holds the mesh
+// result, the notes the angular one). Errors: InvalidParameters (the design), meshing errors.
+struct ScissorsPartsOptions {
+  double voxelMm = 0.3;
+  double printerResolutionMm = 0.4;
+  Material material = {};
+  bool meshInterference = true;  // also find the first contacts on the meshes (slower)
+};
+Result<PartSet> generateScissorsParts(const ScissorsDesign& design, const ScissorsPose& pose,
+                                      const ScissorsPartsOptions& options = {},
+                                      const ProgressCallback& progress = {});
+
 // The scissors mechanism for this subject: centred on the GH centre, base axis posterior, end
 // axis at rest perpendicular to A3 toward lateral; sphere radius from the skin when
 // `design.innerRadiusMm` ≤ 0 (the innermost layer clears the shoulder skin by `clearanceMm`).
