@@ -35,6 +35,7 @@ find_package(Threads REQUIRED)
 #   cadgen, mannequin          siblings never include each other
 #   pipeline                   composes the modules; holds the exofit CLI
 add_subdirectory(core)
+add_subdirectory(kinematics)
 add_subdirectory(io)
 add_subdirectory(pipeline)
 

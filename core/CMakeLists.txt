@@ -3,11 +3,16 @@ find_package(fmt REQUIRED)
 exofit_module(core
   SOURCES
     src/anatomy.cpp
+    src/angles.cpp
     src/atomic_file.cpp
+    src/device_config.cpp
     src/error.cpp
     src/mesh.cpp
     src/mesh_validation.cpp
+    src/parameter_inputs.cpp
     src/progress.cpp
+    src/quality_flag.cpp
+    src/subject_parameters.cpp
     src/subject_truth.cpp
     src/transform.cpp
     src/units.cpp

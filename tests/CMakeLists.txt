@@ -3,5 +3,6 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(core)
+add_subdirectory(kinematics)
 add_subdirectory(io)
 add_subdirectory(pipeline)
