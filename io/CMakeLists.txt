@@ -12,9 +12,11 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 
 exofit_module(io
   SOURCES
+    src/device_json.cpp
     src/file_access.cpp
     src/json_support.cpp
     src/mesh_io.cpp
+    src/params_json.cpp
     src/point_cloud_io.cpp
     src/truth_json.cpp
   PUBLIC_DEPS exofit::core

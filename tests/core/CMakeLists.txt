@@ -3,8 +3,10 @@ exofit_test(core
   SOURCES
     anatomy_test.cpp
     atomic_file_test.cpp
+    device_config_test.cpp
     mesh_test.cpp
     mesh_validation_test.cpp
+    subject_parameters_test.cpp
     transform_test.cpp
     units_test.cpp
     ../support/test_meshes.cpp
