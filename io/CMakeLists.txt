@@ -13,6 +13,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 exofit_module(io
   SOURCES
     src/device_json.cpp
+    src/document_schema.cpp
     src/file_access.cpp
     src/json_support.cpp
     src/mesh_io.cpp

@@ -193,9 +193,9 @@ Result<SubjectParameters> computeSubjectParameters(const ParameterInputs& in,
 
   const DesignOffsets& o = device.offsets;
   ChainDimensions& c = p.chain;
-  c.x1Mm = sc.x();  // 0 when the plate sits on A1 (spec §3.1)
+  c.x1Mm = sc.x() + 0.0;  // 0 when the plate sits on A1 (spec §3.1); + 0.0 drops a −0
   c.y1Mm = o.y1Mm;
-  c.z1Mm = sc.z();
+  c.z1Mm = sc.z() + 0.0;
   c.c1Mm = dim.d1Mm;
   c.c2Mm = o.c2Mm;
   c.h1Mm = o.h1Mm;

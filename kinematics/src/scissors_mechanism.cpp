@@ -229,4 +229,31 @@ Result<std::vector<SsmLink>> ssmLinkLayout(const ScissorsDesign& design) {
   return links;
 }
 
+Result<SsmAnalysis> computeSsmAnalysis(const ScissorsDesign& design,
+                                       const SsmAnalysisOptions& options) {
+  auto limits = computeSsmLimits(design);
+  if (!limits) return std::unexpected(limits.error());
+  auto links = ssmLinkLayout(design);
+  if (!links) return std::unexpected(links.error());
+  SsmAnalysis a;
+  a.design = design;
+  a.limits = *limits;
+  a.links = *links;
+  const double neutral = kPi / 2.0;  // [C19] §3.1: rotations are quoted about θ2 = 90°
+  a.externalRotationRad = neutral - limits->theta2MinRad;
+  a.internalRotationRad = limits->theta2MaxRad - neutral;
+  const int n = std::max(2, options.samples);
+  for (int i = 0; i < n; ++i) {
+    const double theta2 =
+        limits->theta2MinRad + (limits->theta2MaxRad - limits->theta2MinRad) * i / (n - 1);
+    const double phi2 = ssmLinksFromZxz({0.0, theta2, 0.0}, design)->phi2Rad;
+    a.samples.push_back(
+        {theta2, phi2, ssmManipulabilityZxz(theta2), ssmManipulabilityLinks(phi2, design)});
+  }
+  a.leastManipulable = *std::ranges::min_element(
+      a.samples, {}, [](const SsmRangeSample& s) { return s.manipulabilityLinks; });
+  a.singularities = ssmSingularities(*limits);
+  return a;
+}
+
 }  // namespace exofit::kinematics

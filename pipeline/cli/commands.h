@@ -7,5 +7,8 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addParamsCommand(CLI::App& app, CommandRunner& runner);
+void addFkCommand(CLI::App& app, CommandRunner& runner);
+void addSsmCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli

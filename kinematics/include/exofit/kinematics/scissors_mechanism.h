@@ -138,4 +138,34 @@ struct SsmLink {
 // InvalidParameters (validateScissorsDesign).
 Result<std::vector<SsmLink>> ssmLinkLayout(const ScissorsDesign& design);
 
+// One sample of the pitch travel.
+struct SsmRangeSample {
+  double theta2Rad = 0.0;
+  double phi2Rad = 0.0;
+  double manipulabilityZxz = 0.0;    // |sin θ2|
+  double manipulabilityLinks = 0.0;  // ssmManipulabilityLinks(φ2)
+};
+
+struct SsmAnalysisOptions {
+  int samples = 11;  // evenly spaced pitches over [θ2min, θ2max], ends included (≥ 2)
+};
+
+// Everything `exofit ssm` reports about a design, and what a part generator needs: the pitch
+// limits, the shoulder rotations they allow about the neutral 90° pitch, manipulability over
+// the travel, the singular configurations and the link layout.
+struct SsmAnalysis {
+  ScissorsDesign design;
+  SsmLimits limits;
+  double externalRotationRad = 0.0;  // 90° − θ2min: rotation available below the neutral pitch
+  double internalRotationRad = 0.0;  // θ2max − 90°: rotation available above it
+  std::vector<SsmRangeSample> samples;
+  SsmRangeSample leastManipulable;  // the sample with the smallest link-angle manipulability
+  std::vector<SsmSingularity> singularities;
+  std::vector<SsmLink> links;
+};
+
+// Analyses a design. Errors: InvalidParameters (validateScissorsDesign).
+Result<SsmAnalysis> computeSsmAnalysis(const ScissorsDesign& design,
+                                       const SsmAnalysisOptions& options = {});
+
 }  // namespace exofit::kinematics
