@@ -3,6 +3,7 @@
 // the same grid, and pose lists (trig per pose), on one thread and on two.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <random>
 
 #include "exofit/kinematics/batch_fk.h"
@@ -11,6 +12,23 @@ namespace {
 
 using namespace exofit;
 using namespace exofit::kinematics;
+
+// CPU seconds of the whole process (all threads).
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Reports poses per wall-clock second (items_per_second) and per CPU-second of all threads
+// (poses_per_core_s): on a shared machine the second is the per-core figure that does not
+// depend on how much of the machine the run got.
+void reportThroughput(benchmark::State& state, std::size_t posesPerIteration, double cpuSeconds) {
+  const double poses =
+      static_cast<double>(state.iterations()) * static_cast<double>(posesPerIteration);
+  state.SetItemsProcessed(static_cast<int64_t>(poses));
+  state.counters["poses_per_core_s"] = poses / cpuSeconds;
+}
 
 // 9 × 21 × 21 × 21 × 64 ≈ 5.3 M poses (127 MB of output), a workspace sweep at ~10° steps
 // on the shoulder and ~2.3° on the elbow.
@@ -25,12 +43,13 @@ void closedFormGrid(benchmark::State& state) {
   const BatchFkOptions options{.method = FkMethod::ClosedForm,
                                .threads = static_cast<int>(state.range(0))};
   computeGridFkInto(model, grid, out, options);  // first touch of the buffer outside the timing
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     computeGridFkInto(model, grid, out, options);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(grid.poseCount()));
+  reportThroughput(state, grid.poseCount(), processCpuSeconds() - cpu0);
 }
 BENCHMARK(closedFormGrid)
     ->ArgNames({"threads", "variant"})
@@ -39,7 +58,8 @@ BENCHMARK(closedFormGrid)
     ->Args({1, static_cast<int>(Variant::TransverseClavicle)})
     ->Args({2, static_cast<int>(Variant::TransverseClavicle)})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void chainGrid(benchmark::State& state) {
   const ExoskeletonModel model = table2Model(Variant::CoronalClavicle);
@@ -48,19 +68,21 @@ void chainGrid(benchmark::State& state) {
   const BatchFkOptions options{.method = FkMethod::Chain,
                                .threads = static_cast<int>(state.range(0))};
   computeGridFkInto(model, grid, out, options);
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     computeGridFkInto(model, grid, out, options);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(grid.poseCount()));
+  reportThroughput(state, grid.poseCount(), processCpuSeconds() - cpu0);
 }
 BENCHMARK(chainGrid)
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void poseList(benchmark::State& state) {
   const ExoskeletonModel model = table2Model(Variant::CoronalClavicle);
@@ -71,11 +93,12 @@ void poseList(benchmark::State& state) {
     for (int j = 0; j < 5; ++j) poses(i, j) = angle(rng);
   const BatchFkOptions options{.method = static_cast<FkMethod>(state.range(0)),
                                .threads = static_cast<int>(state.range(1))};
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     Vertices out = computeBatchFk(model, poses, options);
     benchmark::DoNotOptimize(out.data());
   }
-  state.SetItemsProcessed(state.iterations() * poses.rows());
+  reportThroughput(state, static_cast<std::size_t>(poses.rows()), processCpuSeconds() - cpu0);
 }
 BENCHMARK(poseList)
     ->ArgNames({"method", "threads"})
@@ -84,7 +107,8 @@ BENCHMARK(poseList)
     ->Args({static_cast<int>(FkMethod::Chain), 1})
     ->Args({static_cast<int>(FkMethod::Chain), 2})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 

@@ -174,6 +174,16 @@ TEST(Ssm, PaperEquationsAreConsistentOnlyInThePlanarLimit) {
       ssmOrientationFromZxz(ssmZxzFromLinks(l, d, SsmLinkModel::PaperEquations));
   EXPECT_GT((eq1 - eq6).norm(), 1e-2);
   EXPECT_NEAR(eq1(2, 2), eq6(2, 2), 1e-12);
+  // The largest gaps for the prototype's α = 35° (docs/kinematics.md quotes them).
+  double worstLoop = 0.0, worstOffset = 0.0;
+  for (double phi2Deg = 0.5; phi2Deg < 180.0; phi2Deg += 0.5) {
+    const SsmLinkAngles g{0.0, radians(phi2Deg), 0.0};
+    worstLoop =
+        std::max(worstLoop, ssmLoopClosureError(g, d.alphaRad, SsmLinkModel::PaperEquations));
+    worstOffset = std::max(worstOffset, ssmHalfBaseAngle(g.phi2Rad, d.alphaRad) - g.phi2Rad / 2.0);
+  }
+  EXPECT_NEAR(degrees(worstLoop), 9.16, 0.01);
+  EXPECT_NEAR(degrees(worstOffset), 5.71, 0.01);
   // As α → 0 the sphere becomes a plane and ψ → φ2/2.
   for (double phi2 : {0.3, 1.5, 2.9}) {
     EXPECT_NEAR(ssmHalfBaseAngle(phi2, 1e-5), phi2 / 2.0, 1e-9);
@@ -299,6 +309,31 @@ TEST(Ssm, LinkLayoutOfNRhombi) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace exofit::kinematics
+
+namespace exofit::kinematics {
+namespace {
+
+TEST(Ssm, AnalysisSpansTheTravelAndFindsItsWeakestPoint) {
+  const ScissorsDesign d{.alphaRad = radians(35.0), .betaRad = radians(8.0), .rhombi = 2};
+  const auto a = computeSsmAnalysis(d, {.samples = 41});
+  ASSERT_TRUE(a) << a.error().message;
+  ASSERT_EQ(a->samples.size(), 41u);
+  EXPECT_NEAR(a->samples.front().theta2Rad, a->limits.theta2MinRad, 1e-12);
+  EXPECT_NEAR(a->samples.back().theta2Rad, a->limits.theta2MaxRad, 1e-12);
+  EXPECT_NEAR(degrees(a->externalRotationRad), 58.0, 1e-9);
+  for (const SsmRangeSample& s : a->samples) {
+    EXPECT_NEAR(s.manipulabilityZxz, std::abs(std::sin(s.theta2Rad)), 1e-12);
+    EXPECT_GE(s.manipulabilityLinks, a->leastManipulable.manipulabilityLinks);
+    EXPECT_NEAR(2 * ssmRhombusPitch(s.phi2Rad, d.alphaRad), s.theta2Rad, 1e-9);
+  }
+  // Near full stretch dθ2/dφ2 → 0: the weakest point is the θ2max end.
+  EXPECT_NEAR(a->leastManipulable.theta2Rad, a->limits.theta2MaxRad, 1e-12);
+  EXPECT_EQ(a->links.size(), 6u);
+  EXPECT_FALSE(computeSsmAnalysis(design(35.0, 2, 35.0)));
 }
 
 }  // namespace
