@@ -1,0 +1,423 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "exofit/mannequin/scan_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include "exofit/core/mesh_validation.h"
+#include "implicit_bodies.h"
+#include "test_meshes.h"
+
+namespace exofit::mannequin {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A truth for an analytic body standing upright in its own frame (body frame = mesh frame).
+SubjectTruth uprightTruth(const Eigen::Vector3d& scMm, const Eigen::Vector3d& ghMm) {
+  SubjectTruth t;
+  t.subjectId = "analytic";
+  t.side = Side::Right;
+  t.joints = {.scMm = scMm, .ghMm = ghMm, .elbowMm = ghMm, .wristMm = ghMm};
+  return t;
+}
+
+// Options that keep a test fast: coarse sampling, output in the input frame.
+ScanSimulatorOptions quickOptions() {
+  ScanSimulatorOptions o;
+  o.spacingMm = 3.0;
+  o.frame = ScanFrame::Input;
+  return o;
+}
+
+// Options under which a convex body is seen all round: the path reaches below it and nothing is
+// trimmed at its bottom.
+ScanSimulatorOptions allRoundOptions(double bodyHeightMm) {
+  ScanSimulatorOptions o = quickOptions();
+  o.pathExtraBelowMm = 0.5 * bodyHeightMm;
+  o.bottomTrimMm = 0.0;
+  return o;
+}
+
+// Where the ray from a sample's camera through the sample first meets the sphere, as a distance
+// along the ray; NaN when it misses.
+double sphereRange(const RangeSample& s, const Eigen::Vector3d& centre, double radius) {
+  const Eigen::Vector3d d = (s.pointMm - s.originMm).normalized();
+  const Eigen::Vector3d o = s.originMm - centre;
+  const double b = o.dot(d);
+  const double disc = b * b - (o.squaredNorm() - radius * radius);
+  return disc < 0 ? std::nan("") : -b - std::sqrt(disc);
+}
+
+struct Moments {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+
+Moments moments(const std::vector<double>& values) {
+  double sum = 0.0, sum2 = 0.0;
+  for (double v : values) sum += v;
+  const double mean = sum / double(values.size());
+  for (double v : values) sum2 += (v - mean) * (v - mean);
+  return {mean, std::sqrt(sum2 / double(values.size()))};
+}
+
+// Signed distances of the mesh's vertices to the sphere.
+std::vector<double> vertexDeviations(const Mesh& mesh, const Eigen::Vector3d& centre, double r) {
+  std::vector<double> d;
+  for (Eigen::Index v = 0; v < mesh.vertexCount(); ++v)
+    d.push_back((mesh.vertices.row(v).transpose() - centre).norm() - r);
+  return d;
+}
+
+double medianEdgeLength(const Mesh& mesh) {
+  std::vector<double> lengths;
+  for (Eigen::Index f = 0; f < mesh.faceCount(); ++f)
+    for (int k = 0; k < 3; ++k)
+      lengths.push_back(
+          (mesh.vertices.row(mesh.faces(f, k)) - mesh.vertices.row(mesh.faces(f, (k + 1) % 3)))
+              .norm());
+  std::nth_element(lengths.begin(), lengths.begin() + long(lengths.size() / 2), lengths.end());
+  return lengths[lengths.size() / 2];
+}
+
+class ScanNoise : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+// The raw samples' error along their rays, measured against the analytic sphere (not against
+// the noise the simulator drew), has the requested σ; the reconstruction keeps the correlated
+// error (projected on the normal) and averages independent per-sample error away.
+TEST_P(ScanNoise, RawSampleErrorAlongTheRayHasTheRequestedSigma) {
+  const auto [sigma, correlation] = GetParam();
+  const double radius = 120.0;
+  const Mesh sphere = test::uvSphere(radius, 240, 480);  // facets within 0.003 mm of the ball
+  ScanSimulatorOptions o = allRoundOptions(2 * radius);
+  o.noiseMm = sigma;
+  o.noiseCorrelationMm = correlation;
+  o.keepSamples = KeepSamples::Yes;
+  o.seed = 11;
+  const auto scan = simulateScan(sphere, uprightTruth({0, 0, 0}, {0, 0, 0}), o);
+  ASSERT_TRUE(scan) << scan.error().message;
+  std::vector<double> alongRay;
+  for (const RangeSample& s : scan->samples) {
+    const double range = sphereRange(s, Eigen::Vector3d::Zero(), radius);
+    if (!std::isnan(range)) alongRay.push_back((s.pointMm - s.originMm).norm() - range);
+  }
+  ASSERT_GT(alongRay.size(), 100000u);
+  const Moments raw = moments(alongRay);
+  EXPECT_NEAR(raw.sd, sigma, 0.1 * sigma) << "σ " << sigma << ", ℓ " << correlation;
+  EXPECT_LT(std::abs(raw.mean), 0.1 * sigma);
+
+  const Moments fused = moments(vertexDeviations(scan->mesh, Eigen::Vector3d::Zero(), radius));
+  if (correlation > 0) {
+    // Along the normal the error shrinks by the mean cosine of incidence of the views.
+    EXPECT_GT(fused.sd, 0.45 * sigma);
+    EXPECT_LT(fused.sd, 1.0 * sigma);
+  } else {
+    EXPECT_LT(fused.sd, 0.3 * sigma);
+  }
+  EXPECT_LT(std::abs(fused.mean), 0.15 * sigma + 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(SigmaAndCorrelation, ScanNoise,
+                         ::testing::Values(std::tuple{1.0, 0.0}, std::tuple{0.5, 5.0},
+                                           std::tuple{2.0, 5.0}));
+
+TEST(ScanSimulator, FullyVisibleConvexBodyComesOutClosedAndOnTheSurface) {
+  const double radius = 90.0;
+  const Mesh sphere = test::uvSphere(radius, 180, 360);
+  ScanSimulatorOptions o = allRoundOptions(2 * radius);
+  o.noiseMm = 0.0;
+  const auto scan = simulateScan(sphere, uprightTruth({0, 0, 0}, {0, 0, 0}), o);
+  ASSERT_TRUE(scan) << scan.error().message;
+  const ValidationReport v = validateMesh(scan->mesh);
+  EXPECT_EQ(v.nonManifoldEdges, 0);
+  EXPECT_EQ(v.boundaryEdges, 0) << "a convex body seen from all round has no hole";
+  EXPECT_EQ(v.components, 1);
+  ASSERT_TRUE(v.volumeMm3);
+  const double ball = 4.0 / 3.0 * kPi * radius * radius * radius;
+  EXPECT_NEAR(*v.volumeMm3, ball, 0.01 * ball) << "outward-facing and in place";
+  const Moments d = moments(vertexDeviations(scan->mesh, Eigen::Vector3d::Zero(), radius));
+  EXPECT_LT(std::abs(d.mean), 0.1);
+  EXPECT_LT(d.sd, 0.1);
+}
+
+TEST(ScanSimulator, StandingSubjectsUndersideStaysUnseenAndTheBottomIsTrimmed) {
+  // With the default path (no views from below the body) and bottom trim, the lowest surface of
+  // a standing body is open, as a real scan of a cut-off torso is.
+  const double radius = 90.0;
+  const Mesh sphere = test::uvSphere(radius, 180, 360);
+  const auto scan = simulateScan(sphere, uprightTruth({0, 0, 0}, {0, 0, 0}), quickOptions());
+  ASSERT_TRUE(scan) << scan.error().message;
+  const ValidationReport v = validateMesh(scan->mesh);
+  EXPECT_EQ(v.nonManifoldEdges, 0);
+  ASSERT_GE(v.boundaryLoops.size(), 1u);
+  EXPECT_GT(scan->mesh.vertices.col(2).minCoeff(), -radius + 6.0 - 1e-6);
+  // The top is seen from above.
+  EXPECT_GT(scan->mesh.vertices.col(2).maxCoeff(), radius - 1.0);
+}
+
+// A point P of ball A (centre a, radius r) is hidden from every viewpoint that could measure it
+// when the cone of acceptable ray directions (half-angle θmax about the normal) lies inside the
+// cone of directions blocked by ball B (centre b, radius r): angle(n, b − P) + θmax ≤
+// asin(r / |b − P|).
+bool provablyOccluded(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      double r, double maxIncidenceRad) {
+  const Eigen::Vector3d n = (p - a).normalized();
+  const Eigen::Vector3d toB = b - p;
+  const double blocked = std::asin(std::min(1.0, r / toB.norm()));
+  const double offAxis = std::acos(std::clamp(n.dot(toB.normalized()), -1.0, 1.0));
+  return offAxis + maxIncidenceRad <= blocked;
+}
+
+TEST(ScanSimulator, TwoNearlyTouchingBallsHideTheirFacingSides) {
+  const double r = 80.0, gap = 2.0;
+  const Eigen::Vector3d a(-(r + gap / 2), 0, 0), b(r + gap / 2, 0, 0);
+  Mesh balls = test::concatenate(test::uvSphere(r, 160, 320), test::uvSphere(r, 160, 320));
+  balls.vertices.topRows(balls.vertexCount() / 2).rowwise() += a.transpose();
+  balls.vertices.bottomRows(balls.vertexCount() / 2).rowwise() += b.transpose();
+  ScanSimulatorOptions o = allRoundOptions(2 * r);
+  o.noiseMm = 0.5;
+  o.keepSamples = KeepSamples::Yes;
+  const auto scan = simulateScan(balls, uprightTruth({0, 0, 0}, {0, 0, 0}), o);
+  ASSERT_TRUE(scan) << scan.error().message;
+  const double maxIncidence = o.maxIncidenceDeg * kPi / 180.0;
+
+  // No raw sample lands in the provably hidden caps (noise moves samples along their rays by a
+  // few σ, so look a little outside the caps too: samples within 2 mm of a hidden point).
+  auto hiddenNear = [&](const Eigen::Vector3d& q) {
+    for (const auto& [own, other] : {std::pair{a, b}, std::pair{b, a}}) {
+      const Eigen::Vector3d onBall = own + r * (q - own).normalized();
+      if ((onBall - q).norm() < 2.0 && provablyOccluded(onBall, own, other, r, maxIncidence))
+        return true;
+    }
+    return false;
+  };
+  long long inHidden = 0;
+  for (const RangeSample& s : scan->samples) inHidden += hiddenNear(s.pointMm);
+  EXPECT_EQ(inHidden, 0);
+
+  // The reconstruction has a hole on each ball where they face each other, and none of its
+  // vertices lies in the hidden caps shrunk by two voxels.
+  const ValidationReport v = validateMesh(scan->mesh);
+  EXPECT_EQ(v.nonManifoldEdges, 0);
+  EXPECT_EQ(v.components, 2);
+  EXPECT_EQ(v.boundaryLoops.size(), 2u);
+  const double capAngle = [&] {  // the hidden cap's angular radius, by bisection
+    double lo = 0, hi = kPi / 2;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      const Eigen::Vector3d p = a + r * Eigen::Vector3d(std::cos(mid), std::sin(mid), 0);
+      (provablyOccluded(p, a, b, r, maxIncidence) ? lo : hi) = mid;
+    }
+    return lo;
+  }();
+  ASSERT_GT(capAngle * r, 10.0) << "the geometry of this test hides a cap of at least 1 cm";
+  const double shrunk = capAngle - 2 * o.spacingMm / r;
+  for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); ++i) {
+    const Eigen::Vector3d p = scan->mesh.vertices.row(i).transpose();
+    const Eigen::Vector3d own = p.x() < 0 ? a : b;
+    const Eigen::Vector3d towardOther = (p.x() < 0 ? b - a : a - b).normalized();
+    const double angle = std::acos(std::clamp((p - own).normalized().dot(towardOther), -1.0, 1.0));
+    ASSERT_GT(angle, shrunk) << "vertex " << i << " lies in a hidden cap";
+  }
+  // Each hole is about the size of the hidden cap: its rim is no longer than a cap twice as wide.
+  for (const BoundaryLoop& loop : v.boundaryLoops) {
+    EXPECT_GT(loop.lengthMm, 2 * kPi * r * std::sin(capAngle) * 0.9);
+    EXPECT_LT(loop.lengthMm, 2 * kPi * r * std::sin(std::min(kPi / 2, 2 * capAngle)));
+  }
+}
+
+// A standing "torso" (vertical capsule) with an "arm" (capsule) hanging 3 mm beside it: the
+// surfaces facing each other are hidden, the rest is seen.
+Mesh torsoWithHangingArm() {
+  const auto body = test::unionOf({test::capsuleDistance({0, 0, -150}, {0, 0, 150}, 110),
+                                   test::capsuleDistance({150, 0, -120}, {150, 0, 150}, 37)});
+  return test::meshSignedDistance(body, {-130, -130, -270}, {200, 130, 270}, 3.0);
+}
+
+TEST(ScanSimulator, ArmHangingBesideTheTorsoLeavesAHoleBetweenThem) {
+  const Mesh body = torsoWithHangingArm();
+  ASSERT_TRUE(validateMesh(body).closed);
+  ScanSimulatorOptions o = quickOptions();
+  const auto scan = simulateScan(body, uprightTruth({0, 0, 200}, {150, 0, 150}), o);
+  ASSERT_TRUE(scan) << scan.error().message;
+  const ValidationReport v = validateMesh(scan->mesh);
+  EXPECT_EQ(v.nonManifoldEdges, 0);
+  EXPECT_LE(v.components, 2);
+  // Where torso and arm face each other at mid-height (x ≈ 110 and x ≈ 113) nothing is measured;
+  // the front of the torso at the same height is.
+  auto verticesNear = [&](const Eigen::Vector3d& q, double radius) {
+    int count = 0;
+    for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); ++i)
+      count += (scan->mesh.vertices.row(i).transpose() - q).norm() < radius;
+    return count;
+  };
+  EXPECT_EQ(verticesNear({110, 0, 0}, 8.0), 0) << "torso side behind the arm";
+  EXPECT_EQ(verticesNear({113, 0, 0}, 8.0), 0) << "inner side of the arm";
+  EXPECT_GT(verticesNear({0, -110, 0}, 8.0), 5) << "front of the torso";
+  EXPECT_GT(verticesNear({187, 0, 0}, 8.0), 5) << "outer side of the arm";
+  EXPECT_GE(v.boundaryLoops.size(), 2u) << "the bottom rim and the hole between arm and torso";
+}
+
+TEST(ScanSimulator, OutputEdgeSpacingFollowsTheRequestedSpacing) {
+  const Mesh sphere = test::uvSphere(100.0, 200, 400);
+  for (double spacing : {1.5, 3.0}) {
+    ScanSimulatorOptions o = quickOptions();
+    o.spacingMm = spacing;
+    o.keepSamples = KeepSamples::Yes;
+    const auto scan = simulateScan(sphere, uprightTruth({0, 0, 0}, {0, 0, 0}), o);
+    ASSERT_TRUE(scan) << scan.error().message;
+    const double median = medianEdgeLength(scan->mesh);
+    EXPECT_GT(median, 0.8 * spacing) << spacing;
+    EXPECT_LT(median, 1.3 * spacing) << spacing;
+    // In one view the samples facing the camera lie one spacing apart (scaled by the range).
+    const int view = scan->samples[scan->samples.size() / 2].view;
+    std::vector<Eigen::Vector3d> seen;
+    for (const RangeSample& s : scan->samples)
+      if (s.view == view) seen.push_back(s.pointMm);
+    std::vector<double> nearest;
+    for (size_t i = 0; i < seen.size(); i += 97) {
+      double d = 1e9;
+      for (size_t j = 0; j < seen.size(); ++j)
+        if (j != i) d = std::min(d, (seen[j] - seen[i]).norm());
+      nearest.push_back(d);
+    }
+    std::nth_element(nearest.begin(), nearest.begin() + long(nearest.size() / 2), nearest.end());
+    EXPECT_GT(nearest[nearest.size() / 2], 0.7 * spacing);
+    EXPECT_LT(nearest[nearest.size() / 2], 1.6 * spacing);
+  }
+}
+
+TEST(ScanSimulator, RandomFrameAndUnitsMoveMeshAndTruthTogether) {
+  const double radius = 90.0;
+  const Eigen::Vector3d centre(40, -20, 1100);
+  Mesh sphere = test::uvSphere(radius, 120, 240);
+  sphere.vertices.rowwise() += centre.transpose();
+  SubjectTruth truth = uprightTruth(centre + Eigen::Vector3d(0, 0, 50), centre);
+  truth.pointsMm["centre"] = centre;
+  ScanSimulatorOptions o = quickOptions();
+  const auto still = simulateScan(sphere, truth, o);
+  o.frame = ScanFrame::RandomRigid;
+  o.outputUnit = LengthUnit::Metre;
+  const auto moved = simulateScan(sphere, truth, o);
+  ASSERT_TRUE(still && moved);
+  EXPECT_FALSE(moved->scanFromInput.isApprox(Rigid3::Identity(), 1e-3));
+  EXPECT_TRUE(isProperRotation(moved->scanFromInput.linear()));
+  ASSERT_EQ(moved->mesh.vertexCount(), still->mesh.vertexCount());
+  // The same scan, moved rigidly.
+  const Vertices expected = transformPoints(moved->scanFromInput, still->mesh.vertices);
+  EXPECT_LT((moved->mesh.vertices - expected).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(moved->mesh.faces, still->mesh.faces);
+  // The truth follows: its centre is the centre of the moved scan, its body frame undoes the move.
+  const Eigen::Vector3d movedCentre = moved->truth.pointsMm.at("centre");
+  for (Eigen::Index i = 0; i < moved->mesh.vertexCount(); i += 101)
+    EXPECT_NEAR((moved->mesh.vertices.row(i).transpose() - movedCentre).norm(), radius, 0.2);
+  EXPECT_LT((moved->truth.joints.ghMm - movedCentre).norm(), 1e-9);
+  EXPECT_TRUE((moved->truth.bodyFromMesh * moved->scanFromInput).isApprox(truth.bodyFromMesh, 1e-9));
+  EXPECT_EQ(moved->truth.meshUnit, LengthUnit::Metre);
+  EXPECT_EQ(still->truth.meshUnit, LengthUnit::Millimetre);
+  // The file numbers in metres; the truth stays in mm.
+  const Mesh inMetres = meshInUnit(moved->mesh, LengthUnit::Metre);
+  EXPECT_LT((inMetres.vertices * 1000.0 - moved->mesh.vertices).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(moved->truth.provenance.at("scan_frame"), "random_rigid");
+}
+
+TEST(ScanSimulator, SameSeedSameScanOtherSeedOtherScan) {
+  const Mesh body = torsoWithHangingArm();
+  ScanSimulatorOptions o = quickOptions();
+  o.frame = ScanFrame::RandomRigid;
+  const SubjectTruth truth = uprightTruth({0, 0, 200}, {150, 0, 150});
+  const auto first = simulateScan(body, truth, o);
+  const auto again = simulateScan(body, truth, o);
+  o.seed = 2;
+  const auto other = simulateScan(body, truth, o);
+  ASSERT_TRUE(first && again && other);
+  EXPECT_EQ(first->mesh.vertices, again->mesh.vertices);
+  EXPECT_EQ(first->mesh.faces, again->mesh.faces);
+  EXPECT_TRUE(first->scanFromInput.isApprox(again->scanFromInput, 0.0));
+  EXPECT_FALSE(first->scanFromInput.isApprox(other->scanFromInput, 1e-3));
+  // Other noise too, not only another frame.
+  const Vertices back = transformPoints(other->scanFromInput.inverse(), other->mesh.vertices);
+  const Vertices firstBack = transformPoints(first->scanFromInput.inverse(), first->mesh.vertices);
+  EXPECT_TRUE(back.rows() != firstBack.rows() || (back - firstBack).cwiseAbs().maxCoeff() > 0.1);
+}
+
+TEST(ScanSimulator, CropsRemoveTheHeadAndTheTorsoBelowTheChestButKeepTheArm) {
+  // Torso, a head above it and an arm hanging on the right (+x).
+  const auto shape = test::unionOf({test::capsuleDistance({0, 0, -150}, {0, 0, 150}, 110),
+                                    test::sphereDistance({0, 0, 330}, 80),
+                                    test::capsuleDistance({190, 0, -120}, {190, 0, 150}, 37)});
+  const Mesh body = test::meshSignedDistance(shape, {-130, -130, -270}, {240, 130, 420}, 4.0);
+  const SubjectTruth truth = uprightTruth({30, 40, 230}, {160, 0, 200});
+  ScanSimulatorOptions o = quickOptions();
+  o.crop = {CropRegion::Head, CropRegion::BelowChest};
+  const auto scan = simulateScan(body, truth, o);
+  ASSERT_TRUE(scan) << scan.error().message;
+  const double headPlane = 230 + o.headCropAboveScMm, chestPlane = 230 - o.chestCropBelowScMm;
+  EXPECT_LE(scan->mesh.vertices.col(2).maxCoeff(), headPlane);
+  double armLowest = 1e9;
+  for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); ++i) {
+    const Eigen::Vector3d p = scan->mesh.vertices.row(i).transpose();
+    if (p.z() < chestPlane) {
+      EXPECT_GE(p.x(), 160.0) << "only the scanned arm reaches below the chest plane";
+      armLowest = std::min(armLowest, p.z());
+    }
+  }
+  EXPECT_LT(armLowest, -100.0) << "the arm is kept";
+  EXPECT_GT(scan->report.croppedFaces, 0);
+  EXPECT_EQ(validateMesh(scan->mesh).nonManifoldEdges, 0);
+
+  // The same crop for a left arm keeps the −x side instead.
+  SubjectTruth left = truth;
+  left.side = Side::Left;
+  Mesh mirrored = body;
+  mirrored.vertices.col(0) *= -1.0;
+  mirrored.faces.col(1).swap(mirrored.faces.col(2));
+  left.joints.ghMm.x() *= -1.0;
+  const auto leftScan = simulateScan(mirrored, left, o);
+  ASSERT_TRUE(leftScan) << leftScan.error().message;
+  for (Eigen::Index i = 0; i < leftScan->mesh.vertexCount(); ++i)
+    if (leftScan->mesh.vertices(i, 2) < chestPlane) {
+      EXPECT_LE(leftScan->mesh.vertices(i, 0), -160.0);
+    }
+}
+
+TEST(ScanSimulator, BadOptionsAndBodiesGetNamedErrors) {
+  const Mesh sphere = test::uvSphere(100.0, 40, 80);
+  const SubjectTruth truth = uprightTruth({0, 0, 0}, {0, 0, 0});
+  ScanSimulatorOptions o;
+  o.spacingMm = 0.1;
+  auto r = simulateScan(sphere, truth, o);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::InvalidArgument);
+  EXPECT_NE(r.error().message.find("spacing"), std::string::npos);
+  o = {};
+  o.noiseMm = -1;
+  EXPECT_EQ(simulateScan(sphere, truth, o).error().code, ErrorCode::InvalidArgument);
+  o = {};
+  o.standoffMm = 2000;
+  EXPECT_EQ(simulateScan(sphere, truth, o).error().code, ErrorCode::InvalidArgument);
+  o = {};
+  o.sweepPitchesDeg.clear();
+  EXPECT_EQ(simulateScan(sphere, truth, o).error().code, ErrorCode::InvalidArgument);
+  EXPECT_EQ(simulateScan(Mesh{}, truth, {}).error().code, ErrorCode::TooFewElements);
+  // A body given in metres is 0.2 mm wide: the scanner sees nothing and says why.
+  Mesh tiny = sphere;
+  tiny.vertices /= 1000.0;
+  r = simulateScan(tiny, truth, quickOptions());
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::ProcessingFailed);
+  EXPECT_NE(r.error().message.find("units"), std::string::npos);
+  SubjectTruth skewed = truth;
+  skewed.bodyFromMesh.linear() *= 2.0;
+  EXPECT_EQ(simulateScan(sphere, skewed, quickOptions()).error().code,
+            ErrorCode::InvalidParameters);
+}
+
+}  // namespace
+}  // namespace exofit::mannequin
