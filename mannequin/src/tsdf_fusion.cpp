@@ -16,6 +16,7 @@ struct TsdfFusion::Impl {
   openvdb::math::Transform::Ptr transform;  // index ijk ↔ world ijk·voxel (voxel centres)
   openvdb::FloatGrid::Ptr weightedSum;      // Σ w·d over the observations of each voxel
   openvdb::FloatGrid::Ptr weightSum;        // Σ w
+  openvdb::MaskGrid::Ptr band;              // the voxels the current range image updates
 };
 
 TsdfFusion::TsdfFusion(double voxelMm, double truncationMm) : impl_(std::make_unique<Impl>()) {
@@ -27,6 +28,8 @@ TsdfFusion::TsdfFusion(double voxelMm, double truncationMm) : impl_(std::make_un
   impl_->weightSum = openvdb::FloatGrid::create(0.0f);
   impl_->weightedSum->setTransform(impl_->transform);
   impl_->weightSum->setTransform(impl_->transform);
+  impl_->band = openvdb::MaskGrid::create(false);
+  impl_->band->setTransform(impl_->transform);
 }
 
 TsdfFusion::~TsdfFusion() = default;
@@ -35,8 +38,10 @@ void TsdfFusion::integrate(const RangeImage& image) {
   const Impl& m = *impl_;
   // The band to update: the voxels of the samples, dilated by the truncation distance. Voxels
   // outside it keep their state, as in KinectFusion's truncated update.
-  openvdb::MaskGrid band(false);
-  band.setTransform(m.transform);
+  // The mask keeps its nodes from view to view (only their bits are cleared), which spares
+  // allocating and zeroing the large upper nodes for every image.
+  openvdb::MaskGrid& band = *m.band;
+  for (auto leaf = band.tree().beginLeaf(); leaf; ++leaf) leaf->setValuesOff();
   {
     auto mark = band.getAccessor();
     for (int j = 0; j < image.height; ++j)

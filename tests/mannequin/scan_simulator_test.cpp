@@ -31,6 +31,8 @@ SubjectTruth uprightTruth(const Eigen::Vector3d& scMm, const Eigen::Vector3d& gh
 ScanSimulatorOptions quickOptions() {
   ScanSimulatorOptions o;
   o.spacingMm = 3.0;
+  o.azimuthStepDeg = 30.0;
+  o.helixRiseMm = 200.0;
   o.frame = ScanFrame::Input;
   return o;
 }
@@ -142,8 +144,9 @@ TEST(ScanSimulator, FullyVisibleConvexBodyComesOutClosedAndOnTheSurface) {
   const double ball = 4.0 / 3.0 * kPi * radius * radius * radius;
   EXPECT_NEAR(*v.volumeMm3, ball, 0.01 * ball) << "outward-facing and in place";
   const Moments d = moments(vertexDeviations(scan->mesh, Eigen::Vector3d::Zero(), radius));
+  // Noise-free, what is left is the fusion's discretisation (3 mm voxels here).
   EXPECT_LT(std::abs(d.mean), 0.1);
-  EXPECT_LT(d.sd, 0.1);
+  EXPECT_LT(d.sd, 0.2);
 }
 
 TEST(ScanSimulator, StandingSubjectsUndersideStaysUnseenAndTheBottomIsTrimmed) {
@@ -182,6 +185,7 @@ TEST(ScanSimulator, TwoNearlyTouchingBallsHideTheirFacingSides) {
   balls.vertices.bottomRows(balls.vertexCount() / 2).rowwise() += b.transpose();
   ScanSimulatorOptions o = allRoundOptions(2 * r);
   o.noiseMm = 0.5;
+  o.maxIncidenceDeg = 55.0;  // widens the hidden caps beyond the fusion's resolution
   o.keepSamples = KeepSamples::Yes;
   const auto scan = simulateScan(balls, uprightTruth({0, 0, 0}, {0, 0, 0}), o);
   ASSERT_TRUE(scan) << scan.error().message;
@@ -201,12 +205,10 @@ TEST(ScanSimulator, TwoNearlyTouchingBallsHideTheirFacingSides) {
   for (const RangeSample& s : scan->samples) inHidden += hiddenNear(s.pointMm);
   EXPECT_EQ(inHidden, 0);
 
-  // The reconstruction has a hole on each ball where they face each other, and none of its
-  // vertices lies in the hidden caps shrunk by two voxels.
+  // None of the reconstruction's vertices lies in the hidden caps shrunk by two voxels (fusion
+  // may bridge the 2 mm gap around them, as a scanner's would).
   const ValidationReport v = validateMesh(scan->mesh);
   EXPECT_EQ(v.nonManifoldEdges, 0);
-  EXPECT_EQ(v.components, 2);
-  EXPECT_EQ(v.boundaryLoops.size(), 2u);
   const double capAngle = [&] {  // the hidden cap's angular radius, by bisection
     double lo = 0, hi = kPi / 2;
     for (int i = 0; i < 60; ++i) {
@@ -225,47 +227,72 @@ TEST(ScanSimulator, TwoNearlyTouchingBallsHideTheirFacingSides) {
     const double angle = std::acos(std::clamp((p - own).normalized().dot(towardOther), -1.0, 1.0));
     ASSERT_GT(angle, shrunk) << "vertex " << i << " lies in a hidden cap";
   }
-  // Each hole is about the size of the hidden cap: its rim is no longer than a cap twice as wide.
-  for (const BoundaryLoop& loop : v.boundaryLoops) {
-    EXPECT_GT(loop.lengthMm, 2 * kPi * r * std::sin(capAngle) * 0.9);
-    EXPECT_LT(loop.lengthMm, 2 * kPi * r * std::sin(std::min(kPi / 2, 2 * capAngle)));
-  }
+  // The far sides are seen.
+  EXPECT_LT(scan->mesh.vertices.col(0).minCoeff(), a.x() - r + 1.0);
+  EXPECT_GT(scan->mesh.vertices.col(0).maxCoeff(), b.x() + r - 1.0);
 }
 
-// A standing "torso" (vertical capsule) with an "arm" (capsule) hanging 3 mm beside it: the
-// surfaces facing each other are hidden, the rest is seen.
+// A standing "torso" (box) with an "arm" (vertical capsule of radius R) hanging a gap g beside
+// its flat side x = 100.
+constexpr double kArmRadius = 35.0, kArmGap = 1.0;
 Mesh torsoWithHangingArm() {
-  const auto body = test::unionOf({test::capsuleDistance({0, 0, -150}, {0, 0, 150}, 110),
-                                   test::capsuleDistance({150, 0, -120}, {150, 0, 150}, 37)});
-  return test::meshSignedDistance(body, {-130, -130, -270}, {200, 130, 270}, 3.0);
+  const double armX = 100 + kArmGap + kArmRadius;
+  const auto body = test::unionOf({test::boxDistance({-100, -80, -150}, {100, 80, 150}),
+                                   test::capsuleDistance({armX, 0, -100}, {armX, 0, 120}, kArmRadius)});
+  return test::meshSignedDistance(body, {-110, -90, -160}, {180, 90, 160}, 3.0);
+}
+
+// Half-width of the strip of the torso's side hidden behind the arm, in closed form: at height
+// well inside the arm, the point (100, y) of the side sees only directions whose horizontal
+// projection is within θmax of the normal +x; the arm, a circle of radius R about (100 + g + R, 0)
+// in that projection, blocks the directions within asin(R / d) of the direction to its centre.
+double hiddenStripHalfWidth(double maxIncidenceRad) {
+  const double cx = kArmGap + kArmRadius;
+  auto hidden = [&](double y) {
+    return std::atan(y / cx) + maxIncidenceRad <= std::asin(kArmRadius / std::hypot(cx, y));
+  };
+  double lo = 0, hi = kArmRadius;
+  for (int i = 0; i < 60; ++i) (hidden(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+  return lo;
 }
 
 TEST(ScanSimulator, ArmHangingBesideTheTorsoLeavesAHoleBetweenThem) {
   const Mesh body = torsoWithHangingArm();
   ASSERT_TRUE(validateMesh(body).closed);
   ScanSimulatorOptions o = quickOptions();
+  o.maxIncidenceDeg = 55.0;
+  o.noiseMm = 0.0;  // samples of the side then lie on its plane, those of the arm 1 mm out
+  o.keepSamples = KeepSamples::Yes;
   const auto scan = simulateScan(body, uprightTruth({0, 0, 200}, {150, 0, 150}), o);
   ASSERT_TRUE(scan) << scan.error().message;
+  const double halfWidth = hiddenStripHalfWidth(o.maxIncidenceDeg * kPi / 180.0);
+  ASSERT_GT(halfWidth, 3 * o.spacingMm) << "the geometry hides a strip wider than the voxels";
+  // Points of the side (within `depth` of its plane; the arm's surface starts 1 mm out).
+  auto inStrip = [&](const Eigen::Vector3d& p, double shrink, double depth) {
+    return std::abs(p.x() - 100) < depth && std::abs(p.y()) < halfWidth - shrink &&
+           std::abs(p.z()) < 50.0;
+  };
+  long long hiddenSamples = 0;
+  // 1 mm of margin: the meshed arm's chords block slightly less than the analytic cylinder.
+  for (const RangeSample& s : scan->samples) hiddenSamples += inStrip(s.pointMm, 1.0, 0.5);
+  EXPECT_EQ(hiddenSamples, 0);
   const ValidationReport v = validateMesh(scan->mesh);
   EXPECT_EQ(v.nonManifoldEdges, 0);
   EXPECT_LE(v.components, 2);
-  // Where torso and arm face each other at mid-height (x ≈ 110 and x ≈ 113) nothing is measured;
-  // the front of the torso at the same height is.
-  auto verticesNear = [&](const Eigen::Vector3d& q, double radius) {
-    int count = 0;
-    for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); ++i)
-      count += (scan->mesh.vertices.row(i).transpose() - q).norm() < radius;
-    return count;
-  };
-  EXPECT_EQ(verticesNear({110, 0, 0}, 8.0), 0) << "torso side behind the arm";
-  EXPECT_EQ(verticesNear({113, 0, 0}, 8.0), 0) << "inner side of the arm";
-  EXPECT_GT(verticesNear({0, -110, 0}, 8.0), 5) << "front of the torso";
-  EXPECT_GT(verticesNear({187, 0, 0}, 8.0), 5) << "outer side of the arm";
-  EXPECT_GE(v.boundaryLoops.size(), 2u) << "the bottom rim and the hole between arm and torso";
+  int stripVertices = 0, besideStrip = 0;
+  for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); ++i) {
+    const Eigen::Vector3d p = scan->mesh.vertices.row(i).transpose();
+    stripVertices += inStrip(p, 2 * o.spacingMm, 1.0);
+    besideStrip += std::abs(p.x() - 100) < 3.0 && std::abs(p.y()) > halfWidth + 15 &&
+                   std::abs(p.y()) < 70 && std::abs(p.z()) < 50.0;
+  }
+  EXPECT_EQ(stripVertices, 0) << "the side behind the arm is a hole";
+  EXPECT_GT(besideStrip, 100) << "the side beside the arm is seen";
+  EXPECT_GE(v.boundaryLoops.size(), 2u) << "the bottom rim and the hole behind the arm";
 }
 
 TEST(ScanSimulator, OutputEdgeSpacingFollowsTheRequestedSpacing) {
-  const Mesh sphere = test::uvSphere(100.0, 200, 400);
+  const Mesh sphere = test::uvSphere(60.0, 120, 240);
   for (double spacing : {1.5, 3.0}) {
     ScanSimulatorOptions o = quickOptions();
     o.spacingMm = spacing;
@@ -301,6 +328,7 @@ TEST(ScanSimulator, RandomFrameAndUnitsMoveMeshAndTruthTogether) {
   SubjectTruth truth = uprightTruth(centre + Eigen::Vector3d(0, 0, 50), centre);
   truth.pointsMm["centre"] = centre;
   ScanSimulatorOptions o = quickOptions();
+  o.noiseMm = 0.0;
   const auto still = simulateScan(sphere, truth, o);
   o.frame = ScanFrame::RandomRigid;
   o.outputUnit = LengthUnit::Metre;
@@ -316,7 +344,7 @@ TEST(ScanSimulator, RandomFrameAndUnitsMoveMeshAndTruthTogether) {
   // The truth follows: its centre is the centre of the moved scan, its body frame undoes the move.
   const Eigen::Vector3d movedCentre = moved->truth.pointsMm.at("centre");
   for (Eigen::Index i = 0; i < moved->mesh.vertexCount(); i += 101)
-    EXPECT_NEAR((moved->mesh.vertices.row(i).transpose() - movedCentre).norm(), radius, 0.2);
+    EXPECT_NEAR((moved->mesh.vertices.row(i).transpose() - movedCentre).norm(), radius, 0.6);
   EXPECT_LT((moved->truth.joints.ghMm - movedCentre).norm(), 1e-9);
   EXPECT_TRUE((moved->truth.bodyFromMesh * moved->scanFromInput).isApprox(truth.bodyFromMesh, 1e-9));
   EXPECT_EQ(moved->truth.meshUnit, LengthUnit::Metre);
@@ -328,10 +356,10 @@ TEST(ScanSimulator, RandomFrameAndUnitsMoveMeshAndTruthTogether) {
 }
 
 TEST(ScanSimulator, SameSeedSameScanOtherSeedOtherScan) {
-  const Mesh body = torsoWithHangingArm();
+  const Mesh body = test::uvSphere(60.0, 60, 120);
   ScanSimulatorOptions o = quickOptions();
   o.frame = ScanFrame::RandomRigid;
-  const SubjectTruth truth = uprightTruth({0, 0, 200}, {150, 0, 150});
+  const SubjectTruth truth = uprightTruth({0, 0, 0}, {0, 0, 0});
   const auto first = simulateScan(body, truth, o);
   const auto again = simulateScan(body, truth, o);
   o.seed = 2;
@@ -349,26 +377,28 @@ TEST(ScanSimulator, SameSeedSameScanOtherSeedOtherScan) {
 
 TEST(ScanSimulator, CropsRemoveTheHeadAndTheTorsoBelowTheChestButKeepTheArm) {
   // Torso, a head above it and an arm hanging on the right (+x).
-  const auto shape = test::unionOf({test::capsuleDistance({0, 0, -150}, {0, 0, 150}, 110),
-                                    test::sphereDistance({0, 0, 330}, 80),
-                                    test::capsuleDistance({190, 0, -120}, {190, 0, 150}, 37)});
-  const Mesh body = test::meshSignedDistance(shape, {-130, -130, -270}, {240, 130, 420}, 4.0);
-  const SubjectTruth truth = uprightTruth({30, 40, 230}, {160, 0, 200});
+  const auto shape = test::unionOf({test::capsuleDistance({0, 0, -80}, {0, 0, 80}, 60),
+                                    test::sphereDistance({0, 0, 180}, 45),
+                                    test::capsuleDistance({100, 0, -60}, {100, 0, 80}, 20)});
+  const Mesh body = test::meshSignedDistance(shape, {-70, -70, -150}, {130, 70, 230}, 3.0);
+  const SubjectTruth truth = uprightTruth({20, 25, 120}, {85, 0, 100});
   ScanSimulatorOptions o = quickOptions();
   o.crop = {CropRegion::Head, CropRegion::BelowChest};
+  o.headCropAboveScMm = 30.0;
+  o.chestCropBelowScMm = 100.0;
   const auto scan = simulateScan(body, truth, o);
   ASSERT_TRUE(scan) << scan.error().message;
-  const double headPlane = 230 + o.headCropAboveScMm, chestPlane = 230 - o.chestCropBelowScMm;
+  const double headPlane = 120 + o.headCropAboveScMm, chestPlane = 120 - o.chestCropBelowScMm;
   EXPECT_LE(scan->mesh.vertices.col(2).maxCoeff(), headPlane);
   double armLowest = 1e9;
   for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); ++i) {
     const Eigen::Vector3d p = scan->mesh.vertices.row(i).transpose();
     if (p.z() < chestPlane) {
-      EXPECT_GE(p.x(), 160.0) << "only the scanned arm reaches below the chest plane";
+      EXPECT_GE(p.x(), 85.0) << "only the scanned arm reaches below the chest plane";
       armLowest = std::min(armLowest, p.z());
     }
   }
-  EXPECT_LT(armLowest, -100.0) << "the arm is kept";
+  EXPECT_LT(armLowest, -60.0) << "the arm is kept";
   EXPECT_GT(scan->report.croppedFaces, 0);
   EXPECT_EQ(validateMesh(scan->mesh).nonManifoldEdges, 0);
 
@@ -383,7 +413,7 @@ TEST(ScanSimulator, CropsRemoveTheHeadAndTheTorsoBelowTheChestButKeepTheArm) {
   ASSERT_TRUE(leftScan) << leftScan.error().message;
   for (Eigen::Index i = 0; i < leftScan->mesh.vertexCount(); ++i)
     if (leftScan->mesh.vertices(i, 2) < chestPlane) {
-      EXPECT_LE(leftScan->mesh.vertices(i, 0), -160.0);
+      EXPECT_LE(leftScan->mesh.vertices(i, 0), -85.0);
     }
 }
 

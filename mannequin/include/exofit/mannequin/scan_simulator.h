@@ -49,8 +49,8 @@ struct ScanSimulatorOptions {
   double horizontalFovDeg = 30.0;      // full field of view across the image
   double verticalFovDeg = 21.0;        // full field of view along the image
   double maxIncidenceDeg = 70.0;       // rays meeting the surface more obliquely return nothing
-  double azimuthStepDeg = 20.0;        // turn between consecutive views around the subject
-  double helixRiseMm = 120.0;          // height the path gains per turn, per sweep
+  double azimuthStepDeg = 24.0;        // turn between consecutive views around the subject
+  double helixRiseMm = 150.0;          // height the path gains per turn, per sweep
   std::vector<double> sweepPitchesDeg = {0.0, -40.0, 35.0};  // one helical sweep per pitch;
                                                              // negative looks down
   double pathExtraBelowMm = 0.0;  // the path reaches this far below the body's lowest point
