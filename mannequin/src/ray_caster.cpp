@@ -2,13 +2,13 @@
 // The only translation unit that includes CGAL's AABB tree.
 #include "exofit/mannequin/ray_caster.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <cassert>
 #include <variant>
 

@@ -79,11 +79,12 @@ std::vector<CameraPose> planScanPath(const BodyExtent& extent, const Rigid3& bod
       const std::optional<RayHit> hit = caster.firstHit(start, forward);
       // Hold the working distance from the first surface on the line of sight; where the line
       // misses the body, stand the working distance off the body's widest radius.
-      const Eigen::Vector3d centre = hit ? Eigen::Vector3d(hit->pointMm - o.standoffMm * forward)
-                                         : Eigen::Vector3d(aim - (extent.maxRadiusMm + o.standoffMm) * forward);
-      path.push_back(CameraPose{.centreMm = centre,
-                                .axes = cameraAxes(forward, meshFromBody.linear() *
-                                                                Eigen::Vector3d::UnitZ())});
+      const Eigen::Vector3d centre =
+          hit ? Eigen::Vector3d(hit->pointMm - o.standoffMm * forward)
+              : Eigen::Vector3d(aim - (extent.maxRadiusMm + o.standoffMm) * forward);
+      path.push_back(CameraPose{
+          .centreMm = centre,
+          .axes = cameraAxes(forward, meshFromBody.linear() * Eigen::Vector3d::UnitZ())});
     }
   }
   return path;

@@ -20,9 +20,9 @@ struct CameraPose {
 // The body's extent in its own frame, which the path is laid out in.
 struct BodyExtent {
   Eigen::Vector2d axisXy = Eigen::Vector2d::Zero();  // the vertical axis the path turns about
-  double zLowMm = 0.0;                                // lowest body point, body frame
-  double zHighMm = 0.0;                               // highest body point, body frame
-  double maxRadiusMm = 0.0;                           // farthest vertex from that axis
+  double zLowMm = 0.0;                               // lowest body point, body frame
+  double zHighMm = 0.0;                              // highest body point, body frame
+  double maxRadiusMm = 0.0;                          // farthest vertex from that axis
 };
 
 // The extent of `bodyMm` in the body frame `bodyFromMesh` (axis through the area centroid).

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "exofit/mannequin/scan_simulator.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 
 #include "exofit/core/mesh_validation.h"
@@ -28,11 +29,15 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 
 Status checkOptions(const ScanSimulatorOptions& o) {
   auto bad = [](std::string_view name, double value, std::string_view allowed) {
-    return fail(ErrorCode::InvalidArgument,
-                fmt::format("scan simulator: {} = {} is out of range; use {}", name, value, allowed));
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("scan simulator: {} = {} is out of range; use {}", name, value, allowed));
   };
-  auto inRange = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  if (!inRange(o.spacingMm, 0.5, 10.0)) return bad("spacing", o.spacingMm, "0.5–10 mm (1–3 typical)");
+  auto inRange = [](double v, double lo, double hi) {
+    return std::isfinite(v) && v >= lo && v <= hi;
+  };
+  if (!inRange(o.spacingMm, 0.5, 10.0))
+    return bad("spacing", o.spacingMm, "0.5–10 mm (1–3 typical)");
   if (!inRange(o.noiseMm, 0.0, 10.0)) return bad("noise", o.noiseMm, "0–10 mm");
   if (!inRange(o.noiseCorrelationMm, 0.0, 1000.0))
     return bad("noise correlation length", o.noiseCorrelationMm, "0–1000 mm");
@@ -43,21 +48,27 @@ Status checkOptions(const ScanSimulatorOptions& o) {
     return bad("standoff", o.standoffMm, "a distance inside the scanner's depth range");
   if (!inRange(o.horizontalFovDeg, 1.0, 120.0) || !inRange(o.verticalFovDeg, 1.0, 120.0))
     return bad("field of view", std::max(o.horizontalFovDeg, o.verticalFovDeg), "1–120°");
-  if (!inRange(o.maxIncidenceDeg, 1.0, 89.0)) return bad("maximum incidence", o.maxIncidenceDeg, "1–89°");
-  if (!inRange(o.azimuthStepDeg, 1.0, 120.0)) return bad("azimuth step", o.azimuthStepDeg, "1–120°");
+  if (!inRange(o.maxIncidenceDeg, 1.0, 89.0))
+    return bad("maximum incidence", o.maxIncidenceDeg, "1–89°");
+  if (!inRange(o.azimuthStepDeg, 1.0, 120.0))
+    return bad("azimuth step", o.azimuthStepDeg, "1–120°");
   if (!inRange(o.helixRiseMm, 1.0, 5000.0)) return bad("helix rise", o.helixRiseMm, "1–5000 mm");
   if (o.sweepPitchesDeg.empty())
-    return fail(ErrorCode::InvalidArgument, "scan simulator: the path needs at least one sweep pitch");
+    return fail(ErrorCode::InvalidArgument,
+                "scan simulator: the path needs at least one sweep pitch");
   for (double pitch : o.sweepPitchesDeg)
     if (!inRange(pitch, -80.0, 80.0)) return bad("sweep pitch", pitch, "−80–80°");
   if (!inRange(o.pathExtraBelowMm, 0.0, 5000.0) || !inRange(o.pathExtraAboveMm, 0.0, 5000.0))
     return bad("path extension", std::max(o.pathExtraBelowMm, o.pathExtraAboveMm), "0–5000 mm");
   if (!inRange(o.bottomTrimMm, 0.0, 5000.0)) return bad("bottom trim", o.bottomTrimMm, "0–5000 mm");
-  if (!inRange(o.headCropAboveScMm, -1000.0, 1000.0) || !inRange(o.chestCropBelowScMm, -1000.0, 1000.0))
-    return bad("crop plane offset", std::max(o.headCropAboveScMm, o.chestCropBelowScMm), "−1000–1000 mm");
+  if (!inRange(o.headCropAboveScMm, -1000.0, 1000.0) ||
+      !inRange(o.chestCropBelowScMm, -1000.0, 1000.0))
+    return bad("crop plane offset", std::max(o.headCropAboveScMm, o.chestCropBelowScMm),
+               "−1000–1000 mm");
   if (!inRange(o.minPieceAreaFraction, 0.0, 1.0))
     return bad("minimum piece area fraction", o.minPieceAreaFraction, "0–1");
-  if (!inRange(o.maxTranslationMm, 0.0, 1e5)) return bad("maximum translation", o.maxTranslationMm, "0–100000 mm");
+  if (!inRange(o.maxTranslationMm, 0.0, 1e5))
+    return bad("maximum translation", o.maxTranslationMm, "0–100000 mm");
   return {};
 }
 
@@ -117,8 +128,8 @@ RangeImage captureRangeImage(const RayCaster& caster, const CameraPose& pose, in
   } else {
     for (size_t a = 0; a < accepted.size(); ++a)
       error[static_cast<Eigen::Index>(a)] =
-          o.noiseMm *
-          gaussian(drawKey(o.seed, detail::kSampleNoiseStream, (std::uint64_t(view) << 32) | accepted[a]));
+          o.noiseMm * gaussian(drawKey(o.seed, detail::kSampleNoiseStream,
+                                       (std::uint64_t(view) << 32) | accepted[a]));
   }
   for (size_t a = 0; a < accepted.size(); ++a) {
     const size_t p = accepted[a];
@@ -126,7 +137,8 @@ RangeImage captureRangeImage(const RayCaster& caster, const CameraPose& pose, in
     image.rangeMm[p] = static_cast<float>(measured);
     if (samples)
       samples->push_back(RangeSample{
-          .pointMm = pose.centreMm + measured * directions.row(static_cast<Eigen::Index>(p)).transpose(),
+          .pointMm =
+              pose.centreMm + measured * directions.row(static_cast<Eigen::Index>(p)).transpose(),
           .originMm = pose.centreMm,
           .view = view});
   }
@@ -147,7 +159,8 @@ Mesh cropScan(const Mesh& mesh, const SubjectTruth& truth, const detail::BodyExt
     const double z = body(v, 2);
     const double lateral = lateralSign(truth.side) * body(v, 0);
     removed[static_cast<size_t>(v)] =
-        (o.bottomTrimMm > 0.0 && z < extent.zLowMm + o.bottomTrimMm) || (cropHead && z > scZ + o.headCropAboveScMm) ||
+        (o.bottomTrimMm > 0.0 && z < extent.zLowMm + o.bottomTrimMm) ||
+        (cropHead && z > scZ + o.headCropAboveScMm) ||
         (cropChest && z < scZ - o.chestCropBelowScMm && lateral < ghLateral);
   }
   Mesh out;
@@ -177,8 +190,9 @@ Rigid3 randomRigid(std::uint64_t seed, double maxTranslationMm) {
   q.normalize();
   Eigen::Vector3d t;
   for (int k = 0; k < 3; ++k)
-    t[k] = maxTranslationMm *
-           (2.0 * uniformOpen(splitMix64(drawKey(seed, detail::kTransformStream, 4 + std::uint64_t(k)))) - 1.0);
+    t[k] = maxTranslationMm * (2.0 * uniformOpen(splitMix64(drawKey(seed, detail::kTransformStream,
+                                                                    4 + std::uint64_t(k)))) -
+                               1.0);
   return makeRigid(q.toRotationMatrix(), t);
 }
 
@@ -237,7 +251,8 @@ Result<SimulatedScan> simulateScan(const Mesh& bodyMm, const SubjectTruth& truth
   report.truncationMm = std::max(3.0 * o.spacingMm, 2.0 * o.noiseMm);
   detail::TsdfFusion fusion(o.spacingMm, report.truncationMm);
   std::optional<detail::DepthErrorField> field;
-  if (o.noiseCorrelationMm > 0.0 && o.noiseMm > 0.0) field.emplace(o.noiseMm, o.noiseCorrelationMm, o.seed);
+  if (o.noiseCorrelationMm > 0.0 && o.noiseMm > 0.0)
+    field.emplace(o.noiseMm, o.noiseCorrelationMm, o.seed);
   std::vector<RangeSample>* samples = o.keepSamples == KeepSamples::Yes ? &scan.samples : nullptr;
   for (size_t v = 0; v < path.size(); ++v) {
     progress("scanning", double(v) / double(path.size()));

@@ -17,9 +17,9 @@ struct RangeImage {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns: image right, image up, forward
   int width = 0;
   int height = 0;
-  double pitch = 0.0;  // pixel pitch on the image plane at unit focal distance
-  double x0 = 0.0;     // image-plane coordinate of column 0
-  double y0 = 0.0;     // image-plane coordinate of row 0
+  double pitch = 0.0;          // pixel pitch on the image plane at unit focal distance
+  double x0 = 0.0;             // image-plane coordinate of column 0
+  double y0 = 0.0;             // image-plane coordinate of row 0
   std::vector<float> rangeMm;  // width·height distances along the pixel rays; NaN: no return
   std::vector<float> weight;   // width·height fusion weights (cosine of incidence)
 

@@ -30,9 +30,8 @@ TEST(RayCaster, SphereHitsMatchTheAnalyticIntersection) {
   Vertices directions(200, 3);
   for (int k = 0; k < 200; ++k) {
     const double a = -0.15 + 0.3 * k / 199.0;
-    directions.row(k) = Eigen::Vector3d(std::sin(a), std::cos(a), 0.05 * std::cos(7 * a))
-                            .normalized()
-                            .transpose();
+    directions.row(k) =
+        Eigen::Vector3d(std::sin(a), std::cos(a), 0.05 * std::cos(7 * a)).normalized().transpose();
   }
   const auto hits = caster.firstHits(origin, directions);
   int hitCount = 0;

@@ -237,8 +237,9 @@ TEST(ScanSimulator, TwoNearlyTouchingBallsHideTheirFacingSides) {
 constexpr double kArmRadius = 35.0, kArmGap = 1.0;
 Mesh torsoWithHangingArm() {
   const double armX = 100 + kArmGap + kArmRadius;
-  const auto body = test::unionOf({test::boxDistance({-100, -80, -150}, {100, 80, 150}),
-                                   test::capsuleDistance({armX, 0, -100}, {armX, 0, 120}, kArmRadius)});
+  const auto body =
+      test::unionOf({test::boxDistance({-100, -80, -150}, {100, 80, 150}),
+                     test::capsuleDistance({armX, 0, -100}, {armX, 0, 120}, kArmRadius)});
   return test::meshSignedDistance(body, {-110, -90, -160}, {180, 90, 160}, 3.0);
 }
 
@@ -346,7 +347,8 @@ TEST(ScanSimulator, RandomFrameAndUnitsMoveMeshAndTruthTogether) {
   for (Eigen::Index i = 0; i < moved->mesh.vertexCount(); i += 101)
     EXPECT_NEAR((moved->mesh.vertices.row(i).transpose() - movedCentre).norm(), radius, 0.6);
   EXPECT_LT((moved->truth.joints.ghMm - movedCentre).norm(), 1e-9);
-  EXPECT_TRUE((moved->truth.bodyFromMesh * moved->scanFromInput).isApprox(truth.bodyFromMesh, 1e-9));
+  EXPECT_TRUE(
+      (moved->truth.bodyFromMesh * moved->scanFromInput).isApprox(truth.bodyFromMesh, 1e-9));
   EXPECT_EQ(moved->truth.meshUnit, LengthUnit::Metre);
   EXPECT_EQ(still->truth.meshUnit, LengthUnit::Millimetre);
   // The file numbers in metres; the truth stays in mm.

@@ -64,9 +64,7 @@ Mesh meshSignedDistance(const SignedDistance& distance, const Eigen::Vector3d& l
     if (a > b) std::swap(a, b);
     const long long key = a * total + b;
     if (auto it = edgeVertex.find(key); it != edgeVertex.end()) return it->second;
-    auto at = [&](long long g) {
-      return position(g % nx, (g / nx) % ny, g / (nx * ny));
-    };
+    auto at = [&](long long g) { return position(g % nx, (g / nx) % ny, g / (nx * ny)); };
     const double va = value[static_cast<size_t>(a)], vb = value[static_cast<size_t>(b)];
     const double t = va / (va - vb);
     vertices.push_back(((1 - t) * at(a) + t * at(b)).transpose());
@@ -79,10 +77,12 @@ Mesh meshSignedDistance(const SignedDistance& distance, const Eigen::Vector3d& l
     const Eigen::Vector3d pa = vertices[a], pb = vertices[b], pc = vertices[c];
     const Eigen::Vector3d centroid = (pa + pb + pc) / 3.0;
     const double h = 1e-3 * cellMm;
-    const Eigen::Vector3d gradient(
-        distance(centroid + h * Eigen::Vector3d::UnitX()) - distance(centroid - h * Eigen::Vector3d::UnitX()),
-        distance(centroid + h * Eigen::Vector3d::UnitY()) - distance(centroid - h * Eigen::Vector3d::UnitY()),
-        distance(centroid + h * Eigen::Vector3d::UnitZ()) - distance(centroid - h * Eigen::Vector3d::UnitZ()));
+    const Eigen::Vector3d gradient(distance(centroid + h * Eigen::Vector3d::UnitX()) -
+                                       distance(centroid - h * Eigen::Vector3d::UnitX()),
+                                   distance(centroid + h * Eigen::Vector3d::UnitY()) -
+                                       distance(centroid - h * Eigen::Vector3d::UnitY()),
+                                   distance(centroid + h * Eigen::Vector3d::UnitZ()) -
+                                       distance(centroid - h * Eigen::Vector3d::UnitZ()));
     if ((pb - pa).cross(pc - pa).dot(gradient) < 0) std::swap(b, c);
     faces.emplace_back(a, b, c);
   };
@@ -93,7 +93,8 @@ Mesh meshSignedDistance(const SignedDistance& distance, const Eigen::Vector3d& l
       for (long long i = 0; i + 1 < nx; ++i) {
         bool anyInside = false, anyOutside = false;
         for (int c = 0; c < 8; ++c) {
-          const double v = value[static_cast<size_t>(index(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2)))];
+          const double v =
+              value[static_cast<size_t>(index(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2)))];
           (v < 0 ? anyInside : anyOutside) = true;
         }
         if (!anyInside || !anyOutside) continue;
@@ -122,7 +123,8 @@ Mesh meshSignedDistance(const SignedDistance& distance, const Eigen::Vector3d& l
       }
   Mesh mesh;
   mesh.vertices.resize(static_cast<Eigen::Index>(vertices.size()), 3);
-  for (size_t v = 0; v < vertices.size(); ++v) mesh.vertices.row(static_cast<Eigen::Index>(v)) = vertices[v];
+  for (size_t v = 0; v < vertices.size(); ++v)
+    mesh.vertices.row(static_cast<Eigen::Index>(v)) = vertices[v];
   mesh.faces.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t f = 0; f < faces.size(); ++f) mesh.faces.row(static_cast<Eigen::Index>(f)) = faces[f];
   return mesh;

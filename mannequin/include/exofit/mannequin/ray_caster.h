@@ -13,7 +13,7 @@ namespace exofit::mannequin {
 
 // Where a ray first meets the mesh.
 struct RayHit {
-  double distanceMm = 0.0;                           // along the unit ray direction
+  double distanceMm = 0.0;                            // along the unit ray direction
   Eigen::Vector3d pointMm = Eigen::Vector3d::Zero();  // origin + distanceMm · direction
   int face = -1;                                      // row of the mesh's faces that was hit
 };

@@ -43,26 +43,26 @@ struct ScanSimulatorOptions {
   double noiseCorrelationMm = 10.0;  // correlation length of that error over the body: a point
                                      // is measured with the same error from every view; 0 makes
                                      // it independent per sample (fusion then averages it away)
-  double standoffMm = 600.0;           // camera → surface at the centre of each view
-  double minRangeMm = 400.0;           // nearest depth the scanner measures
-  double maxRangeMm = 1000.0;          // farthest depth the scanner measures
-  double horizontalFovDeg = 30.0;      // full field of view across the image
-  double verticalFovDeg = 21.0;        // full field of view along the image
-  double maxIncidenceDeg = 70.0;       // rays meeting the surface more obliquely return nothing
-  double azimuthStepDeg = 24.0;        // turn between consecutive views around the subject
-  double helixRiseMm = 150.0;          // height the path gains per turn, per sweep
+  double standoffMm = 600.0;         // camera → surface at the centre of each view
+  double minRangeMm = 400.0;         // nearest depth the scanner measures
+  double maxRangeMm = 1000.0;        // farthest depth the scanner measures
+  double horizontalFovDeg = 30.0;    // full field of view across the image
+  double verticalFovDeg = 21.0;      // full field of view along the image
+  double maxIncidenceDeg = 70.0;     // rays meeting the surface more obliquely return nothing
+  double azimuthStepDeg = 24.0;      // turn between consecutive views around the subject
+  double helixRiseMm = 150.0;        // height the path gains per turn, per sweep
   std::vector<double> sweepPitchesDeg = {0.0, -40.0, 35.0};  // one helical sweep per pitch;
                                                              // negative looks down
-  double pathExtraBelowMm = 0.0;  // the path reaches this far below the body's lowest point
-                                  // (0: surfaces facing the floor stay unseen, as when standing)
+  double pathExtraBelowMm = 0.0;    // the path reaches this far below the body's lowest point
+                                    // (0: surfaces facing the floor stay unseen, as when standing)
   double pathExtraAboveMm = 100.0;  // and this far above its highest point
   double bottomTrimMm = 6.0;        // the reconstruction is cut this far above the body's lowest
                                     // point (the cap of a cut torso, soles on the floor)
   std::vector<CropRegion> crop;     // further regions trimmed from the reconstruction
   double headCropAboveScMm = 60.0;  // head crop plane above the SC joint centre, body z
-  double chestCropBelowScMm = 200.0;      // below-chest crop plane below the SC joint centre
-  double minPieceAreaFraction = 0.02;     // pieces smaller than this share of the largest
-                                          // piece's area are dropped as fusion debris
+  double chestCropBelowScMm = 200.0;         // below-chest crop plane below the SC joint centre
+  double minPieceAreaFraction = 0.02;        // pieces smaller than this share of the largest
+                                             // piece's area are dropped as fusion debris
   ScanFrame frame = ScanFrame::RandomRigid;  // where the output lies
   double maxTranslationMm = 1000.0;          // bound of the random translation, per axis
   LengthUnit outputUnit = LengthUnit::Millimetre;  // unit recorded for the output mesh file
@@ -80,30 +80,30 @@ struct RangeSample {
 
 // Counts and figures of one simulated scan.
 struct ScanSimulationReport {
-  int views = 0;                   // viewpoints on the path
-  int viewsWithSamples = 0;        // viewpoints that measured at least one point
-  long long raysCast = 0;          // rays over all range images
-  long long rangeSamples = 0;      // rays that returned a depth
-  long long rejectedIncidence = 0; // rays that hit the body beyond maxIncidenceDeg (or its back)
-  long long rejectedRange = 0;     // rays that hit outside [minRangeMm, maxRangeMm]
-  double truncationMm = 0.0;       // half-width of the fused signed-distance band
-  long long fusedVoxels = 0;       // voxels the range images updated
-  long long croppedFaces = 0;      // triangles removed by the crops
-  long long repairedFaces = 0;     // triangles dropped or split to make the mesh edge-manifold
-  long long debrisFaces = 0;       // triangles in dropped small pieces
-  int pieces = 0;                  // connected surface pieces of the output
-  int holes = 0;                   // boundary loops of the output (holes and rims)
-  double surfaceAreaMm2 = 0.0;     // of the output
-  double inputAreaMm2 = 0.0;       // of the input body
+  int views = 0;                    // viewpoints on the path
+  int viewsWithSamples = 0;         // viewpoints that measured at least one point
+  long long raysCast = 0;           // rays over all range images
+  long long rangeSamples = 0;       // rays that returned a depth
+  long long rejectedIncidence = 0;  // rays that hit the body beyond maxIncidenceDeg (or its back)
+  long long rejectedRange = 0;      // rays that hit outside [minRangeMm, maxRangeMm]
+  double truncationMm = 0.0;        // half-width of the fused signed-distance band
+  long long fusedVoxels = 0;        // voxels the range images updated
+  long long croppedFaces = 0;       // triangles removed by the crops
+  long long repairedFaces = 0;      // triangles dropped or split to make the mesh edge-manifold
+  long long debrisFaces = 0;        // triangles in dropped small pieces
+  int pieces = 0;                   // connected surface pieces of the output
+  int holes = 0;                    // boundary loops of the output (holes and rims)
+  double surfaceAreaMm2 = 0.0;      // of the output
+  double inputAreaMm2 = 0.0;        // of the input body
 };
 
 // The simulated scan.
 struct SimulatedScan {
-  Mesh mesh;                              // reconstruction in the output frame, mm
-  SubjectTruth truth;                     // the truth in the output frame, mm; meshUnit set
-  Rigid3 scanFromInput = Rigid3::Identity();  // input mesh frame → output frame, mm
+  Mesh mesh;                                     // reconstruction in the output frame, mm
+  SubjectTruth truth;                            // the truth in the output frame, mm; meshUnit set
+  Rigid3 scanFromInput = Rigid3::Identity();     // input mesh frame → output frame, mm
   std::vector<Eigen::Vector3d> cameraCentresMm;  // the path, in the input frame
-  std::vector<RangeSample> samples;       // raw samples (KeepSamples::Yes only), input frame
+  std::vector<RangeSample> samples;              // raw samples (KeepSamples::Yes only), input frame
   ScanSimulationReport report;
 };
 
