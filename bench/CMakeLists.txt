@@ -1,1 +1,7 @@
 
+# SPDX-License-Identifier: GPL-3.0-or-later
+add_executable(scan_simulator_bench scan_simulator_bench.cpp
+               ${PROJECT_SOURCE_DIR}/tests/support/implicit_bodies.cpp)
+target_include_directories(scan_simulator_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(scan_simulator_bench PRIVATE exofit::mannequin)
+exofit_apply_warnings(scan_simulator_bench)

@@ -2,10 +2,12 @@
 // The only translation unit of the scan simulator that includes CGAL's mesh processing.
 #include "scan_mesh_repair.h"
 
+#include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -21,7 +23,8 @@ using SurfaceMesh = CGAL::Surface_mesh<Point>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 }  // namespace
 
-Mesh repairScanMesh(const Mesh& soup, double minPieceAreaFraction, ScanRepairReport& report) {
+Mesh repairScanMesh(const Mesh& soup, double minPieceAreaFraction, double maxFilledPerimeterMm,
+                    ScanRepairReport& report) {
   std::vector<Point> points;
   points.reserve(static_cast<size_t>(soup.vertexCount()));
   for (Eigen::Index v = 0; v < soup.vertexCount(); ++v)
@@ -59,6 +62,25 @@ Mesh repairScanMesh(const Mesh& soup, double minPieceAreaFraction, ScanRepairRep
   mesh.collect_garbage();
   report.debrisFaces = facesBefore - static_cast<long long>(mesh.number_of_faces());
   report.pieces = static_cast<int>(keep.size());
+
+  // Pinholes: a cell here and there whose corners no view observed, where neighbouring views
+  // graze the surface. Scanner software closes them; holes where the scanner saw nothing are far
+  // larger and stay open.
+  std::vector<SurfaceMesh::Halfedge_index> rims;
+  PMP::extract_boundary_cycles(mesh, std::back_inserter(rims));
+  for (const auto rim : rims) {
+    double perimeter = 0.0;
+    for (const auto h : CGAL::halfedges_around_face(rim, mesh))
+      perimeter +=
+          std::sqrt(CGAL::squared_distance(mesh.point(mesh.source(h)), mesh.point(mesh.target(h))));
+    if (perimeter >= maxFilledPerimeterMm) continue;
+    std::vector<SurfaceMesh::Face_index> patch;
+    std::vector<SurfaceMesh::Vertex_index> added;
+    PMP::triangulate_and_refine_hole(mesh, rim, std::back_inserter(patch),
+                                     std::back_inserter(added));
+    if (!patch.empty()) ++report.filledHoles;
+  }
+  mesh.collect_garbage();
 
   Mesh out;
   out.vertices.resize(static_cast<Eigen::Index>(mesh.number_of_vertices()), 3);

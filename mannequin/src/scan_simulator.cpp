@@ -65,6 +65,8 @@ Status checkOptions(const ScanSimulatorOptions& o) {
       !inRange(o.chestCropBelowScMm, -1000.0, 1000.0))
     return bad("crop plane offset", std::max(o.headCropAboveScMm, o.chestCropBelowScMm),
                "−1000–1000 mm");
+  if (!inRange(o.maxFilledHolePerimeterMm, 0.0, 1e4))
+    return bad("largest filled hole perimeter", o.maxFilledHolePerimeterMm, "0–10000 mm");
   if (!inRange(o.minPieceAreaFraction, 0.0, 1.0))
     return bad("minimum piece area fraction", o.minPieceAreaFraction, "0–1");
   if (!inRange(o.maxTranslationMm, 0.0, 1e5))
@@ -278,9 +280,10 @@ Result<SimulatedScan> simulateScan(const Mesh& bodyMm, const SubjectTruth& truth
   const Mesh cropped = cropScan(soup, truth, extent, o, report.croppedFaces);
   progress("meshing", 0.5);
   detail::ScanRepairReport repair;
-  Mesh mesh = repairScanMesh(cropped, o.minPieceAreaFraction, repair);
+  Mesh mesh = repairScanMesh(cropped, o.minPieceAreaFraction, o.maxFilledHolePerimeterMm, repair);
   report.repairedFaces = repair.droppedDegenerateFaces + repair.duplicatedVertices;
   report.debrisFaces = repair.debrisFaces;
+  report.filledHoles = repair.filledHoles;
   progress("meshing", 1.0);
   if (mesh.empty())
     return fail(ErrorCode::ProcessingFailed,

@@ -56,6 +56,7 @@ nlohmann::json reportJson(const mannequin::ScanSimulationReport& r) {
           {"cropped_faces", r.croppedFaces},
           {"repaired_faces", r.repairedFaces},
           {"debris_faces", r.debrisFaces},
+          {"filled_holes", r.filledHoles},
           {"pieces", r.pieces},
           {"holes", r.holes},
           {"surface_area_mm2", r.surfaceAreaMm2},

@@ -63,6 +63,8 @@ struct ScanSimulatorOptions {
   double chestCropBelowScMm = 200.0;         // below-chest crop plane below the SC joint centre
   double minPieceAreaFraction = 0.02;        // pieces smaller than this share of the largest
                                              // piece's area are dropped as fusion debris
+  double maxFilledHolePerimeterMm = 30.0;    // pinholes with a shorter rim are closed, as scanner
+                                             // software does; 0 keeps every hole
   ScanFrame frame = ScanFrame::RandomRigid;  // where the output lies
   double maxTranslationMm = 1000.0;          // bound of the random translation, per axis
   LengthUnit outputUnit = LengthUnit::Millimetre;  // unit recorded for the output mesh file
@@ -91,6 +93,7 @@ struct ScanSimulationReport {
   long long croppedFaces = 0;       // triangles removed by the crops
   long long repairedFaces = 0;      // triangles dropped or split to make the mesh edge-manifold
   long long debrisFaces = 0;        // triangles in dropped small pieces
+  int filledHoles = 0;              // pinholes closed
   int pieces = 0;                   // connected surface pieces of the output
   int holes = 0;                    // boundary loops of the output (holes and rims)
   double surfaceAreaMm2 = 0.0;      // of the output
