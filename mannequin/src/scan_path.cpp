@@ -48,14 +48,36 @@ BodyExtent measureBodyExtent(const Mesh& bodyMm, const Rigid3& bodyFromMesh) {
   return e;
 }
 
+namespace {
+
+struct HelixCounts {
+  int viewsPerTurn = 0;
+  long long viewsPerSweep = 0;
+};
+
+HelixCounts helixCounts(const BodyExtent& extent, const ScanSimulatorOptions& o) {
+  const double span = extent.zHighMm + o.pathExtraAboveMm - (extent.zLowMm - o.pathExtraBelowMm);
+  HelixCounts c;
+  c.viewsPerTurn = std::max(3, static_cast<int>(std::lround(360.0 / o.azimuthStepDeg)));
+  const double turns = std::max(1.0, std::ceil(span / o.helixRiseMm));
+  c.viewsPerSweep = static_cast<long long>(turns) * c.viewsPerTurn + 1;
+  return c;
+}
+
+}  // namespace
+
+long long plannedViewCount(const BodyExtent& extent, const ScanSimulatorOptions& o) {
+  return helixCounts(extent, o).viewsPerSweep * static_cast<long long>(o.sweepPitchesDeg.size());
+}
+
 std::vector<CameraPose> planScanPath(const BodyExtent& extent, const Rigid3& bodyFromMesh,
                                      const RayCaster& caster, const ScanSimulatorOptions& o) {
   const Rigid3 meshFromBody = bodyFromMesh.inverse();
   const double zLow = extent.zLowMm - o.pathExtraBelowMm;
   const double zHigh = extent.zHighMm + o.pathExtraAboveMm;
-  const int viewsPerTurn = std::max(3, static_cast<int>(std::lround(360.0 / o.azimuthStepDeg)));
-  const int turns = std::max(1, static_cast<int>(std::ceil((zHigh - zLow) / o.helixRiseMm)));
-  const int viewsPerSweep = turns * viewsPerTurn + 1;
+  const HelixCounts counts = helixCounts(extent, o);
+  const int viewsPerTurn = counts.viewsPerTurn;
+  const int viewsPerSweep = static_cast<int>(counts.viewsPerSweep);
   // Far enough that a line of sight starts outside everything.
   const double farMm = 2.0 * extent.maxRadiusMm + (extent.zHighMm - extent.zLowMm) + o.standoffMm;
   std::vector<CameraPose> path;

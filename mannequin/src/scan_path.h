@@ -28,6 +28,9 @@ struct BodyExtent {
 // The extent of `bodyMm` in the body frame `bodyFromMesh` (axis through the area centroid).
 BodyExtent measureBodyExtent(const Mesh& bodyMm, const Rigid3& bodyFromMesh);
 
+// How many viewpoints planScanPath will give for `extent` and `options`.
+long long plannedViewCount(const BodyExtent& extent, const ScanSimulatorOptions& options);
+
 // Every viewpoint of the path, sweep after sweep (options.sweepPitchesDeg), each at
 // options.standoffMm from the first surface on its line of sight (the caster answers that).
 std::vector<CameraPose> planScanPath(const BodyExtent& extent, const Rigid3& bodyFromMesh,

@@ -26,6 +26,7 @@ using detail::splitMix64;
 using detail::uniformOpen;
 
 constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr long long kMaxViews = 20000;  // ten times a whole body's default path
 
 Status checkOptions(const ScanSimulatorOptions& o) {
   auto bad = [](std::string_view name, double value, std::string_view allowed) {
@@ -235,6 +236,12 @@ Result<SimulatedScan> simulateScan(const Mesh& bodyMm, const SubjectTruth& truth
   if (!isProperRotation(truth.bodyFromMesh.linear(), 1e-6))
     return fail(ErrorCode::InvalidParameters,
                 "scan simulator: the truth's body_from_mesh is not a rigid transform");
+  const double extentMm = boundingBox(bodyMm.vertices).sizes().maxCoeff();
+  if (!std::isfinite(extentMm) || extentMm > 2.0 * kBodyExtentMaxMm)
+    return fail(ErrorCode::UnitsUndetermined,
+                fmt::format("scan simulator: the body is {:.4g} mm across, larger than any person; "
+                            "check the body's units (mm expected)",
+                            extentMm));
   auto progress = [&](std::string_view stage, double fraction) {
     if (o.progress) o.progress(stage, fraction);
   };
@@ -244,6 +251,11 @@ Result<SimulatedScan> simulateScan(const Mesh& bodyMm, const SubjectTruth& truth
   progress("building ray tree", 0.0);
   const RayCaster caster(bodyMm);
   const detail::BodyExtent extent = detail::measureBodyExtent(bodyMm, truth.bodyFromMesh);
+  if (const long long views = detail::plannedViewCount(extent, o); views > kMaxViews)
+    return fail(ErrorCode::InvalidArgument,
+                fmt::format("scan simulator: the path would have {} views (at most {}); raise the "
+                            "azimuth step or the helix rise",
+                            views, kMaxViews));
   const std::vector<CameraPose> path = detail::planScanPath(extent, truth.bodyFromMesh, caster, o);
   report.views = static_cast<int>(path.size());
   report.inputAreaMm2 = surfaceArea(bodyMm);

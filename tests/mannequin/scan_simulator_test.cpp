@@ -445,6 +445,10 @@ TEST(ScanSimulator, BadOptionsAndBodiesGetNamedErrors) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::ProcessingFailed);
   EXPECT_NE(r.error().message.find("units"), std::string::npos);
+  // A body in mm read as metres is a kilometre wide: refused before any view is planned.
+  Mesh huge = sphere;
+  huge.vertices *= 1000.0;
+  EXPECT_EQ(simulateScan(huge, truth, quickOptions()).error().code, ErrorCode::UnitsUndetermined);
   SubjectTruth skewed = truth;
   skewed.bodyFromMesh.linear() *= 2.0;
   EXPECT_EQ(simulateScan(sphere, skewed, quickOptions()).error().code,
