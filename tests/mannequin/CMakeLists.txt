@@ -6,3 +6,11 @@ exofit_test(mannequin
     ../support/implicit_bodies.cpp
     ../support/test_meshes.cpp
   DEPS exofit::mannequin)
+
+# On real third-party bodies (skipped without ../shared/data); a whole body takes a while.
+find_package(nlohmann_json 3.11 REQUIRED)
+exofit_test(mannequin_slow
+  SOURCES
+    scan_simulator_makehuman_test.cpp
+  DEPS exofit::mannequin exofit::io nlohmann_json::nlohmann_json
+  LABELS slow)

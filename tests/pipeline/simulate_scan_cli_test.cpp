@@ -2,17 +2,17 @@
 // exofit simulate-scan end to end: files, bytes, units, exit codes.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "cli_runner.h"
 #include "exofit/core/mesh_validation.h"
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/truth_json.h"
+#include "test_files.h"
 #include "test_meshes.h"
 
 namespace exofit {
@@ -20,38 +20,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-  int exitCode = -1;
-  std::string out;
-};
-
-Run runCli(const std::string& args) {
-  const std::string command = std::string(EXOFIT_CLI_PATH) + " " + args + " 2>/dev/null";
-  Run run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return run;
-  char buffer[4096];
-  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+// Runs `exofit ARGS` (split at spaces; the test's paths have none).
+test::CliResult runCli(const std::string& args) {
+  std::vector<std::string> words;
+  std::istringstream in(args);
+  for (std::string w; in >> w;) words.push_back(w);
+  return test::runCli(words);
 }
 
-std::string bytesOf(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string bytesOf(const fs::path& path) { return test::readBytes(path); }
 
 class SimulateScanCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("exofit_simulate_scan_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-    Mesh ball = test::uvSphere(120.0, 90, 180);
+    dir_ = temp_.path();
+    // A ball 32 cm across, the smallest extent a body may have.
+    Mesh ball = test::uvSphere(160.0, 90, 180);
     ball.vertices.col(2).array() += 1200.0;
     ASSERT_TRUE(io::writeMesh(dir_ / "body.ply", ball));
     SubjectTruth truth;
@@ -62,7 +46,6 @@ class SimulateScanCli : public ::testing::Test {
                     .wristMm = {0, 0, 1200}};
     ASSERT_TRUE(io::writeTruth(dir_ / "body.truth.json", truth));
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string scanArgs(const std::string& name, const std::string& extra) const {
     return "simulate-scan " + (dir_ / "body.ply").string() + " --truth " +
@@ -70,6 +53,7 @@ class SimulateScanCli : public ::testing::Test {
            " --truth-out " + (dir_ / (name + ".truth.json")).string() + " --spacing 3 " + extra;
   }
 
+  test::TempDir temp_{"exofit_simulate_scan"};
   fs::path dir_;
 };
 
@@ -84,7 +68,7 @@ TEST_F(SimulateScanCli, SameSeedSameBytesOtherSeedOtherBytes) {
 }
 
 TEST_F(SimulateScanCli, MetresAndTransformReachTheFilesConsistently) {
-  const Run run = runCli(scanArgs("m", "--units m --json"));
+  const test::CliResult run = runCli(scanArgs("m", "--units m --json"));
   ASSERT_EQ(run.exitCode, 0) << run.out;
   const auto doc = nlohmann::json::parse(run.out);
   EXPECT_EQ(doc["status"], "ok");
@@ -92,7 +76,7 @@ TEST_F(SimulateScanCli, MetresAndTransformReachTheFilesConsistently) {
   const auto truth = io::readTruth(dir_ / "m.truth.json");
   ASSERT_TRUE(truth) << truth.error().message;
   EXPECT_EQ(truth->meshUnit, LengthUnit::Metre);
-  // Read in metres the scan is a ball of radius 120 mm about the truth's GH, wherever it moved.
+  // Read in metres the scan is a ball of radius 160 mm about the truth's GH, wherever it moved.
   io::MeshReadOptions read;
   read.units = LengthUnit::Metre;
   const auto scan = io::readMesh(dir_ / "m.ply", read);
@@ -100,10 +84,10 @@ TEST_F(SimulateScanCli, MetresAndTransformReachTheFilesConsistently) {
   EXPECT_EQ(scan->report.nonManifoldEdges, 0);
   EXPECT_GT((truth->joints.ghMm - Eigen::Vector3d(0, 0, 1200)).norm(), 1.0) << "moved";
   for (Eigen::Index i = 0; i < scan->mesh.vertexCount(); i += 53)
-    EXPECT_NEAR((scan->mesh.vertices.row(i).transpose() - truth->joints.ghMm).norm(), 120.0, 3.0);
+    EXPECT_NEAR((scan->mesh.vertices.row(i).transpose() - truth->joints.ghMm).norm(), 160.0, 3.0);
   // The body frame undoes the move: the top of the ball is up.
   const Vertices body = transformPoints(truth->bodyFromMesh, scan->mesh.vertices);
-  EXPECT_NEAR(body.col(2).maxCoeff(), 1320.0, 3.0);
+  EXPECT_NEAR(body.col(2).maxCoeff(), 1360.0, 3.0);
   EXPECT_EQ(doc["vertices"], scan->mesh.vertexCount());
 }
 
@@ -116,7 +100,7 @@ TEST_F(SimulateScanCli, BadInputsFailWithTheDocumentedCodesAndNoOutput) {
                               (dir_ / "x.ply").string() + " --truth-out " +
                               (dir_ / "x.truth.json").string();
   EXPECT_EQ(runCli(missing).exitCode, 3);
-  // Read as metres the ball is 120 m wide: refused at the door (no unit makes it body-sized).
+  // Read as metres the ball is 320 m wide: refused (no person is that large).
   EXPECT_EQ(runCli(scanArgs("x", "--body-units m")).exitCode, 3);
   EXPECT_FALSE(fs::exists(dir_ / "x.ply"));
   EXPECT_FALSE(fs::exists(dir_ / "x.truth.json"));
