@@ -50,7 +50,7 @@ class SimulateScanCli : public ::testing::Test {
   std::string scanArgs(const std::string& name, const std::string& extra) const {
     return "simulate-scan " + (dir_ / "body.ply").string() + " --truth " +
            (dir_ / "body.truth.json").string() + " --out " + (dir_ / (name + ".ply")).string() +
-           " --truth-out " + (dir_ / (name + ".truth.json")).string() + " --spacing 3 " + extra;
+           " --truth-out " + (dir_ / (name + ".truth.json")).string() + " --spacing 5 " + extra;
   }
 
   test::TempDir temp_{"exofit_simulate_scan"};
