@@ -1,1 +1,13 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Benchmarks print figures; docs/performance.md records them with the command that reproduces them.
+find_package(assimp REQUIRED)
 
+# io: read + validate a 1 M-triangle binary STL and binary PLY, one fresh process per measurement.
+add_executable(exofit_bench_io io_read_bench.cpp)
+target_link_libraries(exofit_bench_io PRIVATE exofit::io assimp::assimp)
+exofit_apply_warnings(exofit_bench_io)
+if(EXOFIT_BUILD_TESTS)
+  # A tiny run keeps the benchmark from rotting; figures come from full runs only.
+  add_test(NAME bench_io_smoke COMMAND exofit_bench_io --triangles 2000 --runs 1)
+  set_tests_properties(bench_io_smoke PROPERTIES LABELS bench)
+endif()

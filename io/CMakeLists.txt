@@ -22,6 +22,7 @@ exofit_module(io
     src/mesh_io.cpp
     src/mesh_writers.cpp
     src/off_format.cpp
+    src/ply_binary_reader.cpp
     src/point_cloud_io.cpp
     src/point_cloud_text.cpp
     src/stl_binary_reader.cpp

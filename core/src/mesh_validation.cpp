@@ -54,14 +54,23 @@ bool faceInRange(const Faces& f, Eigen::Index i, Eigen::Index nv) {
 }
 
 void countDuplicates(const Mesh& mesh, const std::vector<uint32_t>& valid, ValidationReport& r) {
-  std::vector<std::array<int, 3>> sorted;
+  // Sorted vertex triple as two integers: comparing them is much cheaper than comparing arrays.
+  struct Key {
+    uint64_t ab;
+    uint32_t c;
+    bool operator==(const Key&) const = default;
+  };
+  std::vector<Key> sorted;
   sorted.reserve(valid.size());
   for (uint32_t f : valid) {
-    std::array<int, 3> t{mesh.faces(f, 0), mesh.faces(f, 1), mesh.faces(f, 2)};
+    std::array<uint32_t, 3> t{static_cast<uint32_t>(mesh.faces(f, 0)),
+                              static_cast<uint32_t>(mesh.faces(f, 1)),
+                              static_cast<uint32_t>(mesh.faces(f, 2))};
     std::ranges::sort(t);
-    sorted.push_back(t);
+    sorted.push_back({(static_cast<uint64_t>(t[0]) << 32) | t[1], t[2]});
   }
-  std::ranges::sort(sorted);
+  std::ranges::sort(
+      sorted, [](const Key& x, const Key& y) { return x.ab != y.ab ? x.ab < y.ab : x.c < y.c; });
   for (size_t i = 1; i < sorted.size(); ++i)
     if (sorted[i] == sorted[i - 1]) ++r.duplicateFaces;
 }
@@ -147,7 +156,6 @@ ValidationReport validateMesh(const Mesh& mesh) {
   // Corners (3·face + k) around each vertex are joined across manifold edges; a vertex whose
   // corners fall into several groups is a pinch (non-manifold vertex).
   DisjointSets corners(static_cast<size_t>(nf) * 3);
-  DisjointSets faceSets(static_cast<size_t>(nf));
   std::vector<std::pair<int, int>> boundary;
   for (size_t i = 0; i < halfEdges.size();) {
     size_t j = i;
@@ -178,7 +186,10 @@ ValidationReport validateMesh(const Mesh& mesh) {
     }
     i = j;
   }
+  std::vector<HalfEdge>().swap(halfEdges);  // the largest array; not needed from here on
+
   // Components through shared vertices: join every face to the first face of each vertex.
+  DisjointSets faceSets(static_cast<size_t>(nf));
   std::vector<int64_t> firstFace(static_cast<size_t>(nv), -1);
   for (uint32_t f : valid)
     for (int k = 0; k < 3; ++k) {
@@ -188,26 +199,19 @@ ValidationReport validateMesh(const Mesh& mesh) {
       else
         faceSets.unite(static_cast<uint32_t>(first), f);
     }
+  // Each set has exactly one root, so counting roots counts components without sorting.
+  for (uint32_t f : valid)
+    if (faceSets.find(f) == f) ++r.components;
   {
-    std::vector<uint32_t> roots;
-    roots.reserve(valid.size());
-    for (uint32_t f : valid) roots.push_back(faceSets.find(f));
-    std::ranges::sort(roots);
-    r.components = static_cast<int>(std::unique(roots.begin(), roots.end()) - roots.begin());
-  }
-  {
-    // Fans per vertex: distinct corner roots.
-    std::vector<std::pair<uint32_t, uint32_t>> vertexRoot;  // (vertex, corner root)
-    vertexRoot.reserve(valid.size() * 3);
+    // Fans per vertex: corners are only ever joined with corners of the same vertex, so each
+    // fan is one root corner; a vertex with two or more root corners is a pinch.
+    std::vector<uint8_t> fans(static_cast<size_t>(nv), 0);
     for (uint32_t f : valid)
-      for (uint32_t k = 0; k < 3; ++k)
-        vertexRoot.emplace_back(static_cast<uint32_t>(mesh.faces(f, k)), corners.find(3 * f + k));
-    std::ranges::sort(vertexRoot);
-    vertexRoot.erase(std::unique(vertexRoot.begin(), vertexRoot.end()), vertexRoot.end());
-    for (size_t i = 1; i < vertexRoot.size(); ++i)
-      if (vertexRoot[i].first == vertexRoot[i - 1].first &&
-          (i < 2 || vertexRoot[i - 2].first != vertexRoot[i].first))
-        ++r.nonManifoldVertices;
+      for (uint32_t k = 0; k < 3; ++k) {
+        if (corners.find(3 * f + k) != 3 * f + k) continue;
+        uint8_t& n = fans[static_cast<size_t>(mesh.faces(f, k))];
+        if (n < 2 && ++n == 2) ++r.nonManifoldVertices;
+      }
   }
   collectBoundaryLoops(mesh, boundary, r);
   const Eigen::Index referencedCount = nv - r.unreferencedVertices;

@@ -5,9 +5,11 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <malloc.h>
 
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "mesh_import.h"
@@ -103,17 +105,19 @@ unsigned char toByte(float c) {
 class SceneCollector {
  public:
   SceneCollector(const fs::path& path, const aiScene& scene, Weld weld)
-      : path_(path), scene_(scene), weld_(weld), welder_(expectedVertices(scene)) {}
+      : path_(path), scene_(scene), weld_(weld) {
+    if (weld_ != Weld::None) welder_.emplace(expectedVertices(scene));
+  }
 
   Status collect() { return addNode(scene_.mRootNode, aiMatrix4x4(), 0); }
 
   ImportedMesh result() {
     ImportedMesh out;
     const bool welded = weld_ != Weld::None;
-    const size_t nv = welded ? welder_.size() : xyz_.size() / 3;
+    const size_t nv = welded ? welder_->size() : xyz_.size() / 3;
     out.mesh.vertices.resize(static_cast<Eigen::Index>(nv), 3);
     for (size_t i = 0; i < nv * 3; ++i)
-      out.mesh.vertices.data()[i] = welded ? welder_.positions()[i] : xyz_[i];
+      out.mesh.vertices.data()[i] = welded ? welder_->positions()[i] : xyz_[i];
     out.mesh.faces.resize(static_cast<Eigen::Index>(tri_.size() / 3), 3);
     std::copy(tri_.begin(), tri_.end(), out.mesh.faces.data());
     if (allColored_ && rgb_.size() == nv * 3 && nv > 0) {
@@ -164,9 +168,9 @@ class SceneCollector {
         xyz_.insert(xyz_.end(), {p.x, p.y, p.z});
         if (colored) pushColor(mesh.mColors[0][v]);
       } else {
-        const size_t before = welder_.size();
-        index[v] = welder_.add(p.x, p.y, p.z);
-        if (colored && welder_.size() > before) pushColor(mesh.mColors[0][v]);
+        const size_t before = welder_->size();
+        index[v] = welder_->add(p.x, p.y, p.z);
+        if (colored && welder_->size() > before) pushColor(mesh.mColors[0][v]);
       }
     }
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
@@ -186,7 +190,7 @@ class SceneCollector {
   const fs::path& path_;
   const aiScene& scene_;
   Weld weld_;
-  ExactVertexWelder welder_;
+  std::optional<ExactVertexWelder> welder_;  // only when welding
   std::vector<double> xyz_;
   std::vector<int> tri_;
   std::vector<unsigned char> rgb_;
@@ -222,6 +226,9 @@ Result<ImportedMesh> importWithAssimp(const fs::path& path, MeshFormat format, W
   SceneCollector collector(path, *scene, weld);
   if (auto st = collector.collect(); !st) return std::unexpected(st.error());
   importer.FreeScene();
+  // assimp allocates one small index array per face; glibc keeps those pages after the scene is
+  // freed, and validation's arrays would then stack on top of them (docs/performance.md).
+  ::malloc_trim(0);
   ImportedMesh out = collector.result();
   if (out.mesh.faces.rows() == 0)
     return fail(ErrorCode::EmptyFile,

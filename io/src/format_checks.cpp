@@ -242,6 +242,8 @@ std::optional<PlyScalar> parsePlyScalar(std::string_view t) {
   return std::nullopt;
 }
 
+}  // namespace
+
 size_t plyScalarSize(PlyScalar s) {
   switch (s) {
     case PlyScalar::Int8:
@@ -259,6 +261,8 @@ size_t plyScalarSize(PlyScalar s) {
   }
   return 4;
 }
+
+namespace {
 
 bool plyScalarIsInteger(PlyScalar s) { return s != PlyScalar::Float32 && s != PlyScalar::Float64; }
 
@@ -361,7 +365,11 @@ Result<PlyHeader> parsePlyHeader(const fs::path& path, std::string_view text, bo
   return header;
 }
 
-Status checkPlyBinary(const fs::path& path, const PlyHeader& h, std::string_view body) {
+bool isFaceIndexList(const PlyElement& e, const PlyProperty& p) {
+  return e.name == "face" && p.isList && (p.name == "vertex_indices" || p.name == "vertex_index");
+}
+
+Status checkPlyBinary(const fs::path& path, PlyHeader& h, std::string_view body) {
   const bool swap =
       (h.encoding == PlyEncoding::BinaryBigEndian) != (std::endian::native == std::endian::big);
   size_t pos = 0;
@@ -431,6 +439,8 @@ Status checkPlyBinary(const fs::path& path, const PlyHeader& h, std::string_view
             return failAt(
                 ErrorCode::MalformedFile, path,
                 fmt::format("PLY element '{}' {} has a negative list length {}", e.name, i + 1, n));
+          if (isFaceIndexList(e, p))
+            h.maxFaceCorners = std::max(h.maxFaceCorners, static_cast<uint64_t>(n));
         }
         const uint64_t need = static_cast<uint64_t>(n) * plyScalarSize(p.type);
         if (need > body.size() - pos) return truncated(i);
@@ -443,8 +453,7 @@ Status checkPlyBinary(const fs::path& path, const PlyHeader& h, std::string_view
   return {};
 }
 
-Status checkPlyAscii(const fs::path& path, const PlyHeader& h, std::string_view body,
-                     int headerLines) {
+Status checkPlyAscii(const fs::path& path, PlyHeader& h, std::string_view body, int headerLines) {
   TextScanner s(body);
   for (const PlyElement& e : h.elements)
     for (uint64_t i = 0; i < e.count; ++i)
@@ -464,6 +473,8 @@ Status checkPlyAscii(const fs::path& path, const PlyHeader& h, std::string_view 
           if (!parseInteger(tok, n) || n < 0)
             return bad(ErrorCode::MalformedFile,
                        fmt::format("'{}' is not a list length", clipToken(tok)));
+          if (isFaceIndexList(e, p))
+            h.maxFaceCorners = std::max(h.maxFaceCorners, static_cast<uint64_t>(n));
         }
         for (int64_t k = 0; k < n; ++k) {
           const std::string_view tok = s.next();
@@ -484,23 +495,24 @@ Status checkPlyAscii(const fs::path& path, const PlyHeader& h, std::string_view 
 
 }  // namespace
 
-Result<PlyHeader> checkPly(const fs::path& path, uint64_t fileSize) {
+Result<PlyHeader> checkPlyBytes(const fs::path& path, std::string_view bytes) {
   constexpr size_t kMaxHeader = 1 << 20;
-  auto prefix = readPrefix(path, kMaxHeader);
-  if (!prefix) return std::unexpected(prefix.error());
-  auto header = parsePlyHeader(path, *prefix, prefix->size() >= fileSize);
+  auto header = parsePlyHeader(path, bytes.substr(0, kMaxHeader), bytes.size() <= kMaxHeader);
   if (!header) return header;
   const int headerLines =
-      static_cast<int>(std::count(prefix->begin(), prefix->begin() + header->bodyOffset, '\n'));
-  prefix->clear();
-  auto text = readWholeFile(path);
-  if (!text) return std::unexpected(text.error());
-  const std::string_view body = std::string_view(*text).substr(header->bodyOffset);
-  const Status body_ok = header->encoding == PlyEncoding::Ascii
-                             ? checkPlyAscii(path, *header, body, headerLines)
-                             : checkPlyBinary(path, *header, body);
-  if (!body_ok) return std::unexpected(body_ok.error());
+      static_cast<int>(std::count(bytes.begin(), bytes.begin() + header->bodyOffset, '\n'));
+  const std::string_view body = bytes.substr(header->bodyOffset);
+  const Status bodyOk = header->encoding == PlyEncoding::Ascii
+                            ? checkPlyAscii(path, *header, body, headerLines)
+                            : checkPlyBinary(path, *header, body);
+  if (!bodyOk) return std::unexpected(bodyOk.error());
   return header;
+}
+
+Result<PlyHeader> checkPly(const fs::path& path) {
+  auto bytes = readWholeFile(path);
+  if (!bytes) return std::unexpected(bytes.error());
+  return checkPlyBytes(path, *bytes);
 }
 
 // ---- OBJ ---------------------------------------------------------------------------------------

@@ -59,14 +59,21 @@ enum class PlyEncoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
 struct PlyHeader {
   PlyEncoding encoding = PlyEncoding::Ascii;
   std::vector<PlyElement> elements;
-  size_t bodyOffset = 0;  // bytes before the first element's data
+  size_t bodyOffset = 0;        // bytes before the first element's data
+  uint64_t maxFaceCorners = 0;  // longest face vertex_indices list found in the body
   const PlyElement* find(std::string_view elementName) const;
 };
+
+// Bytes of one value of `type`.
+size_t plyScalarSize(PlyScalar type);
 
 // Parses the header and walks the body to check that it holds exactly what the header declares
 // (every list count, every number in ASCII). Requires a vertex element with scalar x, y, z.
 // Errors: MalformedFile, TruncatedFile, UnsupportedFormat (more than 2^31−1 elements).
-Result<PlyHeader> checkPly(const std::filesystem::path& path, uint64_t fileSize);
+Result<PlyHeader> checkPly(const std::filesystem::path& path);
+
+// The same on the file's bytes already in memory (`bytes` is the whole file).
+Result<PlyHeader> checkPlyBytes(const std::filesystem::path& path, std::string_view bytes);
 
 // Checks an OBJ file: text, numeric vertex coordinates, face indices within the vertex list
 // (1-based or negative-relative), at least one face. Errors: EmptyFile, MalformedFile,

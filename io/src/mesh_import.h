@@ -13,6 +13,7 @@
 #include "exofit/core/mesh.h"
 #include "exofit/core/units.h"
 #include "exofit/io/mesh_io.h"
+#include "format_checks.h"
 
 namespace exofit::io::detail {
 
@@ -41,6 +42,12 @@ Result<ImportedMesh> importWithAssimp(const std::filesystem::path& path, MeshFor
 // Streams a binary STL (layout checked by classifyStl) and welds it on the fly.
 // Errors: FileUnreadable, TruncatedFile, NonFiniteValue.
 Result<ImportedMesh> readBinaryStl(const std::filesystem::path& path, uint32_t triangleCount);
+
+// Decodes a binary PLY whose structure checkPlyBytes verified (`bytes` is the whole file), with
+// its vertex element before its faces and no face of more than four corners; quads are split as
+// assimp splits them. Errors: IndexOutOfRange, NonFiniteValue, EmptyFile.
+Result<ImportedMesh> readBinaryPly(const std::filesystem::path& path, const PlyHeader& header,
+                                   std::string_view bytes);
 
 // Reads OFF (and COFF/NOFF: extra vertex columns are ignored); polygons are fan-triangulated.
 // assimp's OFF reader clamps out-of-range indices and drops faces of more than 9 corners

@@ -91,16 +91,25 @@ Result<ImportedMesh> importStl(const fs::path& path, uint64_t size, MeshReader r
   return mesh;
 }
 
-Result<ImportedMesh> importPly(const fs::path& path, uint64_t size) {
-  auto header = detail::checkPly(path, size);
+Result<ImportedMesh> importPly(const fs::path& path, MeshReader reader) {
+  auto bytes = detail::readWholeFile(path);
+  if (!bytes) return std::unexpected(bytes.error());
+  auto header = detail::checkPlyBytes(path, *bytes);
   if (!header) return std::unexpected(header.error());
-  const detail::PlyElement* face = header->find("face");
-  if (!face || face->count == 0 || !(face->find("vertex_indices") || face->find("vertex_index")))
+  const auto& elements = header->elements;
+  const auto vertex = std::ranges::find(elements, "vertex", &detail::PlyElement::name);
+  const auto face = std::ranges::find(elements, "face", &detail::PlyElement::name);
+  if (face == elements.end() || face->count == 0 ||
+      !(face->find("vertex_indices") || face->find("vertex_index")))
     return failAt(ErrorCode::EmptyFile, path,
                   "PLY has no faces (no 'face' element with a vertex_indices list); a point "
                   "cloud is not a mesh");
+  const bool binary = header->encoding != detail::PlyEncoding::Ascii;
+  if (reader == MeshReader::Auto && binary && header->maxFaceCorners <= 4 && vertex < face)
+    return detail::readBinaryPly(path, *header, *bytes);
+  *bytes = std::string();  // assimp reads the file itself
   auto mesh = detail::importWithAssimp(path, MeshFormat::Ply, detail::Weld::None);
-  if (mesh) mesh->encoding = header->encoding == detail::PlyEncoding::Ascii ? "ascii" : "binary";
+  if (mesh) mesh->encoding = binary ? "binary" : "ascii";
   return mesh;
 }
 
@@ -110,7 +119,7 @@ Result<ImportedMesh> importFile(const fs::path& path, MeshFormat format, uint64_
     case MeshFormat::Stl:
       return importStl(path, size, reader);
     case MeshFormat::Ply:
-      return importPly(path, size);
+      return importPly(path, reader);
     case MeshFormat::Obj: {
       if (auto st = detail::checkObj(path); !st) return std::unexpected(st.error());
       auto mesh = detail::importWithAssimp(path, format, detail::Weld::RestoreIndexing);

@@ -279,7 +279,7 @@ Result<LoadedCloud> cloudFromBlob(const fs::path& path, const pcl::PCLPointCloud
 
 Result<LoadedCloud> readWithPcl(const fs::path& path, CloudFormat format, uint64_t size) {
   if (format == CloudFormat::Ply) {
-    if (auto header = detail::checkPly(path, size); !header) return std::unexpected(header.error());
+    if (auto header = detail::checkPly(path); !header) return std::unexpected(header.error());
   } else if (auto st = checkPcd(path, size); !st) {
     return std::unexpected(st.error());
   }

@@ -35,31 +35,26 @@ ExactVertexWelder::ExactVertexWelder(size_t expectedVertices) {
 size_t ExactVertexWelder::slotOf(uint32_t bx, uint32_t by, uint32_t bz) const {
   // Linear probing; the table is kept at most half full.
   size_t s = mix(bx, by, bz) & mask_;
-  while (true) {
-    const uint32_t entry = slots_[s];
-    if (entry == 0) return s;
-    const float* p = &xyz_[3 * static_cast<size_t>(entry - 1)];
-    if (bitsOf(p[0]) == bx && bitsOf(p[1]) == by && bitsOf(p[2]) == bz) return s;
+  while (slots_[s].index != 0 && (slots_[s].x != bx || slots_[s].y != by || slots_[s].z != bz))
     s = (s + 1) & mask_;
-  }
+  return s;
 }
 
 void ExactVertexWelder::rehash(size_t capacity) {
-  slots_.assign(capacity, 0);
+  std::vector<Slot> old(capacity);
+  old.swap(slots_);
   mask_ = capacity - 1;
-  for (size_t v = 0; v < size(); ++v) {
-    const float* p = &xyz_[3 * v];
-    slots_[slotOf(bitsOf(p[0]), bitsOf(p[1]), bitsOf(p[2]))] = static_cast<uint32_t>(v + 1);
-  }
+  for (const Slot& e : old)
+    if (e.index != 0) slots_[slotOf(e.x, e.y, e.z)] = e;
 }
 
 uint32_t ExactVertexWelder::add(float x, float y, float z) {
   const uint32_t bx = bitsOf(x), by = bitsOf(y), bz = bitsOf(z);
   const size_t s = slotOf(bx, by, bz);
-  if (slots_[s] != 0) return slots_[s] - 1;
+  if (slots_[s].index != 0) return slots_[s].index - 1;
   const auto index = static_cast<uint32_t>(size());
   xyz_.insert(xyz_.end(), {x == 0.0f ? 0.0f : x, y == 0.0f ? 0.0f : y, z == 0.0f ? 0.0f : z});
-  slots_[s] = index + 1;
+  slots_[s] = Slot{bx, by, bz, index + 1};
   if (2 * size() > slots_.size()) rehash(slots_.size() * 2);
   return index;
 }

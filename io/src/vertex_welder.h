@@ -25,11 +25,17 @@ class ExactVertexWelder {
   const std::vector<float>& positions() const { return xyz_; }
 
  private:
+  // The key bits live in the slot, so a probe touches one cache line instead of two.
+  struct Slot {
+    uint32_t x = 0, y = 0, z = 0;
+    uint32_t index = 0;  // vertex index + 1; 0 marks an empty slot
+  };
+
   void rehash(size_t capacity);
   size_t slotOf(uint32_t bx, uint32_t by, uint32_t bz) const;
 
   std::vector<float> xyz_;
-  std::vector<uint32_t> slots_;  // vertex index + 1; 0 marks an empty slot
+  std::vector<Slot> slots_;
   size_t mask_ = 0;
 };
 

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 #include <zip.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstring>
 #include <regex>
 
 #include "exofit/io/file_hash.h"
@@ -96,6 +98,125 @@ TEST(ReadMesh, StreamingStlReaderAndAssimpGiveTheSameMesh) {
   EXPECT_EQ(fast->mesh.vertices, library->mesh.vertices);
   EXPECT_EQ(fast->mesh.faces, library->mesh.faces);
   EXPECT_EQ(fast->weldedVertices, library->weldedVertices);
+}
+
+void expectSameReading(const fs::path& path) {
+  const auto fast = readMesh(path, withManifold(false));
+  MeshReadOptions libraryOptions = withManifold(false);
+  libraryOptions.reader = MeshReader::Assimp;
+  const auto library = readMesh(path, libraryOptions);
+  ASSERT_TRUE(fast) << fast.error().message;
+  ASSERT_TRUE(library) << library.error().message;
+  EXPECT_EQ(fast->encoding, library->encoding);
+  EXPECT_EQ(fast->mesh.vertices, library->mesh.vertices) << path;
+  EXPECT_EQ(fast->mesh.colors, library->mesh.colors) << path;
+  // Same triangles in the same order and orientation; assimp's ear clipping may start a
+  // triangle at another of its corners, so each is compared from its smallest index.
+  auto canonical = [](const Faces& faces) {
+    Faces out = faces;
+    for (Eigen::Index f = 0; f < out.rows(); ++f) {
+      Eigen::Index first;
+      out.row(f).minCoeff(&first);
+      for (int k = 0; k < 3; ++k) out(f, k) = faces(f, (first + k) % 3);
+    }
+    return out;
+  };
+  EXPECT_EQ(canonical(fast->mesh.faces), canonical(library->mesh.faces)) << path;
+}
+
+// A binary PLY written by hand: 8 vertices with normals, a colour and a list property, quads
+// (one concave), an extra element, in either byte order.
+std::string handWrittenPly(bool bigEndian) {
+  std::string out =
+      std::string("ply\nformat ") + (bigEndian ? "binary_big_endian" : "binary_little_endian") +
+      " 1.0\nelement vertex 8\nproperty double x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty uchar red\n"
+      "property uchar green\nproperty uchar blue\nproperty list uchar short tags\n"
+      "element face 6\nproperty uchar flags\nproperty list uchar uint vertex_indices\n"
+      "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  auto put = [&](auto value) {
+    char b[sizeof value];
+    std::memcpy(b, &value, sizeof value);
+    if (bigEndian) std::reverse(b, b + sizeof value);
+    out.append(b, sizeof value);
+  };
+  // Box 500 × 400 × 600 with the top face's corner 6 pushed inwards: a concave quad.
+  const double v[8][3] = {{0, 0, 0},   {500, 0, 0},   {500, 400, 0},   {0, 400, 0},
+                          {0, 0, 600}, {500, 0, 600}, {250, 200, 600}, {0, 400, 600}};
+  for (int i = 0; i < 8; ++i) {
+    put(v[i][0]);
+    put(static_cast<float>(v[i][1]));
+    put(static_cast<float>(v[i][2]));
+    put(0.5f);
+    for (uint8_t c : {static_cast<uint8_t>(10 * i), uint8_t{200}, uint8_t{7}}) put(c);
+    put(uint8_t{2});
+    put(int16_t{1});
+    put(int16_t{-1});
+  }
+  const uint32_t quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                {2, 3, 7, 6}, {1, 2, 6, 5}, {3, 0, 4, 7}};
+  for (const auto& q : quads) {
+    put(uint8_t{0});
+    put(uint8_t{4});
+    for (uint32_t i : q) put(i);
+  }
+  put(int32_t{0});
+  put(int32_t{1});
+  return out;
+}
+
+TEST(ReadMesh, BinaryPlyReaderAgreesWithAssimpOnEveryLayout) {
+  test::TempDir dir("exofit_io_plyreaders");
+  Mesh sphere = bodySphere();
+  ASSERT_TRUE(writeMesh(dir / "sphere.ply", sphere));
+  expectSameReading(dir / "sphere.ply");
+  sphere.colors.resize(sphere.vertexCount(), 3);
+  for (Eigen::Index i = 0; i < sphere.vertexCount(); ++i)
+    sphere.colors.row(i) << static_cast<unsigned char>(i % 251), 3, 99;
+  ASSERT_TRUE(writeMesh(dir / "coloured.ply", sphere));
+  expectSameReading(dir / "coloured.ply");
+  test::writeBytes(dir / "little.ply", handWrittenPly(false));
+  test::writeBytes(dir / "big.ply", handWrittenPly(true));
+  expectSameReading(dir / "little.ply");
+  expectSameReading(dir / "big.ply");
+  const auto little = readMesh(dir / "little.ply", withManifold(false));
+  const auto big = readMesh(dir / "big.ply", withManifold(false));
+  ASSERT_TRUE(little && big);
+  EXPECT_EQ(little->mesh.vertices, big->mesh.vertices);
+  EXPECT_EQ(little->mesh.faces, big->mesh.faces);
+  EXPECT_EQ(little->mesh.faceCount(), 12);
+  EXPECT_TRUE(little->report.closed);
+  EXPECT_EQ(little->report.degenerateFaces, 0);  // the concave quad is split at its dent
+  EXPECT_EQ(little->mesh.colors(3, 0), 30);
+}
+
+TEST(ReadMesh, PlyPolygonsBeyondQuadsAreTriangulatedByAssimp) {
+  test::TempDir dir("exofit_io_pentagon");
+  // A pentagonal prism: two pentagons and five quads.
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 7\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  for (int ring = 0; ring < 2; ++ring)
+    for (int k = 0; k < 5; ++k) {
+      const float xyz[3] = {static_cast<float>(400 * std::cos(2 * M_PI * k / 5)),
+                            static_cast<float>(400 * std::sin(2 * M_PI * k / 5)),
+                            static_cast<float>(600 * ring)};
+      ply.append(reinterpret_cast<const char*>(xyz), 12);
+    }
+  auto face = [&](std::vector<int32_t> idx) {
+    ply.push_back(static_cast<char>(idx.size()));
+    for (int32_t i : idx) ply.append(reinterpret_cast<const char*>(&i), 4);
+  };
+  face({4, 3, 2, 1, 0});
+  face({5, 6, 7, 8, 9});
+  for (int k = 0; k < 5; ++k) face({k, (k + 1) % 5, 5 + (k + 1) % 5, 5 + k});
+  test::writeBytes(dir / "prism.ply", ply);
+  const auto m = readMesh(dir / "prism.ply");
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m->mesh.faceCount(), 2 * 3 + 5 * 2);
+  EXPECT_TRUE(m->report.closed);
+  EXPECT_TRUE(m->report.orientationConsistent);
 }
 
 TEST(ReadMesh, ReadingTwiceGivesIdenticalMeshes) {
@@ -499,6 +620,13 @@ TEST(RealData, MakeHumanPlyInMetresWithQuads) {
   EXPECT_EQ(m->mesh.vertexCount(), 13380);
   EXPECT_EQ(m->mesh.faceCount(), 2 * 13378);                            // quads
   EXPECT_NEAR(boundingBox(m->mesh.vertices).sizes().y(), 1730.0, 5.0);  // stature 1.730 m
+}
+
+TEST(RealData, MakeHumanQuadsAreSplitAsAssimpSplitsThem) {
+  const fs::path path =
+      fs::path(EXOFIT_SHARED_DATA_DIR) / "makehuman-hm08-posed-samples" / "f_avg_pose_c.ply";
+  if (!fs::exists(path)) GTEST_SKIP() << "shared data not present: " << path;
+  expectSameReading(path);
 }
 
 TEST(RealData, MakeHumanBaseObjIsInDecimetres) {

@@ -22,9 +22,10 @@ std::string_view meshFormatName(MeshFormat format);  // "stl", "ply", "obj", "of
 // The format named by a path's extension (case-insensitive); nullopt when unknown.
 std::optional<MeshFormat> meshFormatFromPath(const std::filesystem::path& path);
 
-// Which parser reads the formats exofit has a dedicated reader for (binary STL).
+// Which parser reads the formats exofit has a dedicated reader for (binary STL, binary PLY of
+// triangles and quads; docs/performance.md gives the measurements behind them).
 enum class MeshReader {
-  Auto,    // exofit's streaming binary STL reader (see docs/performance.md), libraries otherwise
+  Auto,    // exofit's binary STL and PLY readers, libraries for everything else
   Assimp,  // assimp for every format it reads (for comparisons and benchmarks)
 };
 
@@ -34,7 +35,7 @@ struct MeshReadOptions {
   bool requireManifold = true;           // refuse non-manifold edges (NonManifoldInput)
   bool requireBodySize = true;           // refuse extents that fit no unit (UnitsUndetermined);
                                          // false: keep the file's numbers as mm when nothing fits
-  MeshReader reader = MeshReader::Auto;  // parser choice for binary STL
+  MeshReader reader = MeshReader::Auto;  // parser choice for binary STL and PLY
 };
 
 // Where the length unit of a read mesh came from.
