@@ -6,7 +6,9 @@
 //   exofit_bench_io [--triangles N] [--runs R] [--dir DIR]
 //
 // Prints one row per pair: median wall and CPU time of readMesh (read, unit inference and
-// validation), peak resident memory, and peak memory over the file size.
+// validation), the CPU time of validateMesh alone, peak resident memory (VmHWM), the resident
+// memory before reading (shared libraries), and peak memory over the file size. On a shared
+// machine the CPU column is the one to compare; wall time includes waiting for a core.
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <sys/resource.h>
@@ -93,10 +95,10 @@ int child(const std::string& path, const std::string& reader) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = cpuSeconds() - c0;
     const long peak = statusKiB("VmHWM:");
-    // The validation share, timed on its own after the peak was taken.
-    const auto v0 = std::chrono::steady_clock::now();
+    // The validation share (CPU), timed on its own after the peak was taken.
+    const double v0 = cpuSeconds();
     const exofit::ValidationReport again = exofit::validateMesh(loaded->mesh);
-    validateSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - v0).count();
+    validateSeconds = cpuSeconds() - v0;
     std::printf("%.4f %.4f %ld %ld %ld %ld %.4f %d\n", wall, cpu, peak, baseline, vertices, faces,
                 validateSeconds, again.closed ? 1 : 0);
     return 0;
@@ -198,9 +200,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double sizeMiB = static_cast<double>(fs::file_size(file)) / 1048576.0;
-    std::vector<std::string> readers{"auto"};
-    if (std::string(ext) == "stl") readers.push_back("assimp");
-    readers.push_back("assimp-import-only");
+    // auto: exofit's binary readers; assimp: readMesh through assimp; the last two are assimp's
+    // import alone and with its own vertex joining (STL), for the comparison.
+    std::vector<std::string> readers{"auto", "assimp", "assimp-import-only"};
     if (std::string(ext) == "stl") readers.push_back("assimp-join");
     for (const std::string& reader : readers) {
       std::vector<double> wall, cpu, validate, peak, base;
