@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
   double load[3] = {0, 0, 0};
   if (getloadavg(load, 3) > 0) std::printf("load average at start: %.2f\n", load[0]);
   std::printf("%-6s %-18s %9s %8s %9s %9s %9s %10s %8s\n", "file", "reader", "size MiB", "wall s",
-              "cpu s", "valid. s", "peak MiB", "base MiB", "peak/size");
+              "cpu s", "valid cpu", "peak MiB", "base MiB", "peak/size");
   int failures = 0;
   for (const char* ext : {"stl", "ply"}) {
     const fs::path file = dir / (std::string("torus.") + ext);
