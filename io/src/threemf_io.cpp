@@ -11,6 +11,14 @@
 #include "exofit/core/atomic_file.h"
 #include "mesh_import.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+// lib3mf 1.8.1 (Debian 12) leaks three libzip objects (480 bytes) per package it reads; a program
+// that only creates a model, reads a file and releases both shows the same. LeakSanitizer is
+// told to ignore allocations made inside libzip, which exofit itself does not call.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libzip.so\n"; }
+extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
+#endif
+
 namespace exofit::io::detail {
 
 namespace fs = std::filesystem;
