@@ -11,3 +11,10 @@ if(EXOFIT_BUILD_TESTS)
   add_test(NAME bench_io_smoke COMMAND exofit_bench_io --triangles 2000 --runs 1)
   set_tests_properties(bench_io_smoke PROPERTIES LABELS bench)
 endif()
+
+# mannequin: the scan simulator.
+add_executable(scan_simulator_bench scan_simulator_bench.cpp
+               ${PROJECT_SOURCE_DIR}/tests/support/implicit_bodies.cpp)
+target_include_directories(scan_simulator_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(scan_simulator_bench PRIVATE exofit::mannequin)
+exofit_apply_warnings(scan_simulator_bench)
