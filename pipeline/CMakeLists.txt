@@ -16,8 +16,14 @@ add_executable(exofit
   cli/cmd_check.cpp
   cli/cmd_cadgen.cpp
   cli/part_output.cpp
-  cli/ssm_output.cpp)
-target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::cadgen exofit_pipeline_version
+  cli/ssm_output.cpp
+  cli/cmd_simulate_scan.cpp
+  cli/cmd_fk.cpp
+  cli/cmd_params.cpp
+  cli/cmd_ssm.cpp
+  cli/kinematics_json.cpp)
+target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::kinematics exofit::mannequin
+                                     exofit::cadgen exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)
 set_target_properties(exofit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

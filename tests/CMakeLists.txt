@@ -3,6 +3,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_subdirectory(core)
+add_subdirectory(kinematics)
 add_subdirectory(io)
 add_subdirectory(cadgen)
+add_subdirectory(mannequin)
 add_subdirectory(pipeline)

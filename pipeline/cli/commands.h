@@ -9,5 +9,9 @@ namespace exofit::cli {
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
 void addCheckCommand(CLI::App& app, CommandRunner& runner);
 void addCadgenCommand(CLI::App& app, CommandRunner& runner);
+void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
+void addParamsCommand(CLI::App& app, CommandRunner& runner);
+void addFkCommand(CLI::App& app, CommandRunner& runner);
+void addSsmCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli
