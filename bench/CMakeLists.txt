@@ -24,3 +24,10 @@ find_package(benchmark REQUIRED)
 add_executable(exofit_bench_kinematics kinematics_bench.cpp)
 target_link_libraries(exofit_bench_kinematics PRIVATE exofit::kinematics benchmark::benchmark)
 exofit_apply_warnings(exofit_bench_kinematics)
+
+# cadgen: every part for one subject (docs/performance.md, "cadgen").
+add_executable(cadgen_parts_bench cadgen_parts_bench.cpp
+               ${PROJECT_SOURCE_DIR}/tests/cadgen/synthetic_body.cpp)
+target_include_directories(cadgen_parts_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cadgen)
+target_link_libraries(cadgen_parts_bench PRIVATE exofit::cadgen)
+exofit_apply_warnings(cadgen_parts_bench)

@@ -22,6 +22,7 @@ exofit_module(cadgen
     src/mesh_repair.cpp
     src/offset_shell.cpp
     src/part_gate.cpp
+    src/part_layout.cpp
     src/part_model.cpp
     src/scissors_fit.cpp
     src/scissors_mechanism.cpp

@@ -8,6 +8,13 @@ configure_file(include/exofit/pipeline/version.h.in
 add_library(exofit_pipeline_version INTERFACE)
 target_include_directories(exofit_pipeline_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# The stages as library calls (the CLI and `exofit design` share them).
+exofit_module(pipeline
+  SOURCES
+    src/part_design.cpp
+  PUBLIC_DEPS exofit::core exofit::cadgen
+  PRIVATE_DEPS exofit::io fmt::fmt)
+
 add_executable(exofit
   cli/main.cpp
   cli/cli_support.cpp
@@ -23,7 +30,7 @@ add_executable(exofit
   cli/cmd_ssm.cpp
   cli/kinematics_json.cpp)
 target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::kinematics exofit::mannequin
-                                     exofit::cadgen exofit_pipeline_version
+                                     exofit::cadgen exofit::pipeline exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)
 set_target_properties(exofit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -11,6 +11,7 @@
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/cadgen/materials.h"
 #include "exofit/io/mesh_io.h"
+#include "exofit/io/params_json.h"
 #include "exofit/io/truth_json.h"
 #include "part_output.h"
 
@@ -19,7 +20,7 @@ namespace exofit::cli {
 namespace {
 
 struct CadgenCliOptions {
-  std::string scan, truth, out;
+  std::string scan, params, truth, out;
   std::string units = "auto";
   double clearanceMm = 2.0;
   double thicknessMm = 3.0;
@@ -32,22 +33,6 @@ struct CadgenCliOptions {
   bool gapMaps = false;
   CommonOptions common;
 };
-
-Result<cadgen::PartLayout> layoutFromTruth(const SubjectTruth& t) {
-  if (!t.axes)
-    return fail(ErrorCode::MissingData, "the truth file has no axes A1–A5; cadgen needs them");
-  if (!t.dimensions || !(t.dimensions->tMm > 0.0))
-    return fail(ErrorCode::MissingData,
-                "the truth file has no upper-arm half-thickness t (dimensions_mm.t)");
-  cadgen::PartLayout l;
-  l.subjectId = t.subjectId;
-  l.side = t.side;
-  l.bodyFromScan = t.bodyFromMesh;
-  l.axes = *t.axes;
-  l.joints = t.joints;
-  l.upperArmHalfThicknessMm = t.dimensions->tMm;
-  return l;
-}
 
 int runCadgen(const CadgenCliOptions& o) {
   namespace fs = std::filesystem;
@@ -66,30 +51,32 @@ int runCadgen(const CadgenCliOptions& o) {
   read.requireManifold = false;  // scans may be ragged; the skin closure handles it
   const Result<io::LoadedMesh> scan = io::readMesh(o.scan, read);
   if (!scan) return reportError(scan.error(), o.common);
-  const Result<SubjectTruth> truth = io::readTruth(o.truth);
-  if (!truth) return reportError(truth.error(), o.common);
-  Result<cadgen::PartLayout> layout = layoutFromTruth(*truth);
-  if (!layout) return reportError(withContext(layout.error(), o.truth), o.common);
-  layout->ringPositionMm = o.ringPositionMm;
-  layout->ringClearanceMm = o.ringClearanceMm;
+  Result<cadgen::PartLayout> layout = std::unexpected(Error{ErrorCode::MissingData, ""});
+  if (!o.params.empty()) {
+    const Result<SubjectParameters> params = io::readParams(o.params);
+    if (!params) return reportError(params.error(), o.common);
+    layout = cadgen::layoutFromParameters(*params);
+    if (!layout) return reportError(withContext(layout.error(), o.params), o.common);
+    if (o.ringPositionMm > 0.0) layout->ringPositionMm = o.ringPositionMm;
+  } else {
+    const Result<SubjectTruth> truth = io::readTruth(o.truth);
+    if (!truth) return reportError(truth.error(), o.common);
+    layout = cadgen::layoutFromTruth(*truth, o.ringClearanceMm);
+    if (!layout) return reportError(withContext(layout.error(), o.truth), o.common);
+    layout->ringPositionMm = o.ringPositionMm;
+  }
 
-  if (progress) progress("skin", 0.0);
-  cadgen::SkinSurfaceOptions skinOptions;
-  skinOptions.closure = o.skin == "fill"   ? cadgen::SkinClosure::FillHoles
-                        : o.skin == "wrap" ? cadgen::SkinClosure::AlphaWrap
-                                           : cadgen::SkinClosure::Auto;
-  const Result<cadgen::SkinSurface> skin = cadgen::buildSkinSurface(scan->mesh, skinOptions);
-  if (!skin) return reportError(withContext(skin.error(), o.scan), o.common);
-  if (progress) progress("skin", 1.0);
-
-  cadgen::CadgenOptions options;
-  options.clearanceMm = o.clearanceMm;
-  options.thicknessMm = o.thicknessMm;
-  options.voxelMm = o.voxelMm;
-  options.material = *material;
-  options.bearing = o.bearing;
-  options.gapMaps = o.gapMaps;
-  Result<cadgen::PartSet> set = cadgen::generateParts(*skin, *layout, options, progress);
+  pipeline::PartDesignOptions options;
+  options.skin.closure = o.skin == "fill"   ? cadgen::SkinClosure::FillHoles
+                         : o.skin == "wrap" ? cadgen::SkinClosure::AlphaWrap
+                                            : cadgen::SkinClosure::Auto;
+  options.cadgen.clearanceMm = o.clearanceMm;
+  options.cadgen.thicknessMm = o.thicknessMm;
+  options.cadgen.voxelMm = o.voxelMm;
+  options.cadgen.material = *material;
+  options.cadgen.bearing = o.bearing;
+  options.cadgen.gapMaps = o.gapMaps;
+  Result<cadgen::PartSet> set = pipeline::designParts(scan->mesh, *layout, options, progress);
   if (!set) return reportError(set.error(), o.common);
   if (Status s = writePartSet(o.out, *set); !s) return reportError(s.error(), o.common);
   const bool ok = allPartsPassed(set->manifest);
@@ -115,14 +102,19 @@ void addCadgenCommand(CLI::App& app, CommandRunner& runner) {
       "and, when skin-fitted, the fit check (inner surface within clearance ± 0.3 mm over 95 %\n"
       "of its area). Writes OUT/parts/NAME.stl (binary, mm) for every part that passes,\n"
       "OUT/assembly.3mf (all parts in place, mm) and OUT/parts.json (docs/formats.md).\n"
-      "The axes, joint centres and t come from a truth file (params.json: issue 5).\n"
+      "The axes, joint centres, t and the ring position b1 come from --params (params.json of\n"
+      "'exofit params'; ring bore = its ring radius) or, for development, --truth.\n"
       "Exit codes: 0 all parts passed, 3 bad input, 4 a part failed (named in the output).\n"
-      "Example: exofit cadgen --scan samples/subject_a.ply --truth samples/subject_a.truth.json\n"
+      "Example: exofit cadgen --scan samples/subject_a.ply --params out/subject_a/params.json\n"
       "         --out out/subject_a --material pa12");
   cmd->add_option("--scan", o->scan, "Scan or body mesh (PLY, STL, OBJ, OFF, 3MF, glTF)")
       ->required();
-  cmd->add_option("--truth", o->truth, "Truth file with axes A1–A5, joint centres and t")
-      ->required();
+  CLI::Option* params = cmd->add_option("--params", o->params,
+                                        "params.json from `exofit params` (axes, joints, t, b1)");
+  CLI::Option* truth =
+      cmd->add_option("--truth", o->truth, "Or a truth file with axes A1–A5, joint centres and t");
+  params->excludes(truth);
+  truth->excludes(params);
   cmd->add_option("--out", o->out, "Output folder (created if missing)")->required();
   cmd->add_option("--units", o->units, "Length unit of the scan")
       ->check(CLI::IsMember({"auto", "mm", "cm", "dm", "m"}))
@@ -149,12 +141,15 @@ void addCadgenCommand(CLI::App& app, CommandRunner& runner) {
                   "A3 ring centre from the GH centre along A3, mm (0: mid-arm)")
       ->check(CLI::NonNegativeNumber)
       ->default_str("0");
-  cmd->add_option("--ring-clearance", o->ringClearanceMm, "Ring bore = t + this, mm")
+  cmd->add_option("--ring-clearance", o->ringClearanceMm, "Ring bore = t + this, mm (--truth only)")
       ->check(CLI::Range(0.0, 40.0))
       ->default_str("3");
   cmd->add_flag("--gap-maps", o->gapMaps, "Also write parts/NAME_gap.ply coloured by the fit");
   addJsonFlag(*cmd, o->common);
-  cmd->callback([o, &runner] { runner = [o] { return runCadgen(*o); }; });
+  cmd->callback([o, params, truth, &runner] {
+    if (params->count() + truth->count() == 0) throw CLI::RequiredError("--params or --truth");
+    runner = [o] { return runCadgen(*o); };
+  });
 }
 
 }  // namespace exofit::cli

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "exofit/kinematics/scissors_mechanism.h"
 #include "kinematics_json.h"
+#include "ssm_output.h"
 
 namespace exofit::cli {
 
@@ -18,6 +19,8 @@ struct SsmOptions {
   int rhombi = 0;
   double radiusMm = 60.0;
   int samples = 11;
+  std::string out;  // with --out: also build and write the link parts
+  SsmOutputOptions parts;
   CommonOptions common;
 };
 
@@ -56,8 +59,16 @@ int runSsm(const SsmOptions& o) {
                               .sphereRadiusMm = o.radiusMm};
   auto analysis = kinematics::computeSsmAnalysis(design, {.samples = o.samples});
   if (!analysis) return reportError(analysis.error(), o.common);
-  // Issue 7 hooks the link parts in here: with --out DIR, cadgen turns analysis->links
-  // (arcs, joint positions, layers on a sphere of design.sphereRadiusMm) into solids.
+  if (!o.out.empty()) {
+    // The links as printable parts: cadgen's layout puts the innermost layer on the sphere.
+    cadgen::ScissorsDesign parts;
+    parts.rhombi = design.rhombi;
+    parts.alphaRad = design.alphaRad;
+    parts.betaRad = design.betaRad;
+    parts.innerRadiusMm = design.sphereRadiusMm;
+    if (!o.common.json) printAnalysis(*analysis);
+    return writeSsmParts(parts, o.out, o.parts, o.common, ssmAnalysisJson(*analysis));
+  }
   if (o.common.json) {
     nlohmann::json doc = ssmAnalysisJson(*analysis);
     doc["status"] = "ok";
@@ -82,8 +93,14 @@ void addSsmCommand(CLI::App& app, CommandRunner& runner) {
       "manipulability |sin theta2| ([C19] eq. 17) and in link angles (eq. 22, generalised to n\n"
       "rhombi) over the travel, the singular configurations and the link arcs. Angles degrees,\n"
       "lengths mm. Refused: alpha <= 0, 2·alpha·n >= 180°, beta >= alpha, n < 1 (exit 3).\n"
+      "With --out DIR the links are also built as printable parts (innermost layer at --radius,\n"
+      "four layers of 5 mm, bearing housings of angular radius beta, largest catalogue bearing\n"
+      "that fits), each gated like 'exofit check', and checked for interference on the meshes\n"
+      "across theta2: the first contacts are reported next to the formulas. Writes\n"
+      "DIR/parts/NAME.stl, DIR/assembly.3mf (mm) and DIR/parts.json; exit 4 if a part fails.\n"
       "Example (the [C19] prototype): exofit ssm --alpha 35 --beta 8 --rhombi 2 --radius 60\n"
-      "         -> theta2 32° … 136.75°: 58° external, 46.75° internal rotation");
+      "         -> theta2 32° … 136.75°: 58° external, 46.75° internal rotation\n"
+      "         exofit ssm --alpha 35 --beta 8 --rhombi 2 --radius 60 --out out/ssm");
   cmd->add_option("--alpha", o->alphaDeg, "Link curvature angle alpha, degrees")->required();
   cmd->add_option("--beta", o->betaDeg, "Intrusive angle beta of the bearings, degrees")
       ->required();
@@ -92,6 +109,15 @@ void addSsmCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--samples", o->samples, "Manipulability samples over the travel (>= 2)")
       ->default_str("11")
       ->check(CLI::Range(2, 10000));
+  cmd->add_option("--out", o->out, "Also write the link parts to this folder");
+  cmd->add_option("--voxel", o->parts.voxelMm, "Level-set resolution of the parts, mm")
+      ->check(CLI::Range(0.05, 2.0))
+      ->default_str("0.3");
+  cmd->add_option("--material", o->parts.material, "Material for the masses (316l, pa12, ...)")
+      ->default_str("316l");
+  cmd->add_option("--min-wall", o->parts.minWallMm, "Wall kept around bores and gated, mm")
+      ->check(CLI::Range(0.4, 20.0))
+      ->default_str("2");
   addJsonFlag(*cmd, o->common);
   cmd->callback([o, &runner] { runner = [o] { return runSsm(*o); }; });
 }

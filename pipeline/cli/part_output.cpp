@@ -3,50 +3,9 @@
 
 #include <fmt/format.h>
 
-#include <system_error>
-
-#include "exofit/io/mesh_io.h"
-#include "exofit/io/parts_json.h"
-#include "exofit/io/threemf_assembly.h"
-
 namespace exofit::cli {
 
 namespace fs = std::filesystem;
-
-bool allPartsPassed(const PartsManifest& m) {
-  if (!m.failures.empty()) return false;
-  for (const PartRecord& p : m.parts)
-    if (!p.gate.passed() || (p.fit && !p.fit->passed)) return false;
-  return true;
-}
-
-Status writePartSet(const fs::path& dir, cadgen::PartSet& set) {
-  std::error_code ec;
-  fs::create_directories(dir / "parts", ec);
-  if (ec)
-    return fail(ErrorCode::OutputWriteFailed,
-                fmt::format("{}: cannot create the output folder ({})", (dir / "parts").string(),
-                            ec.message()));
-  std::vector<io::AssemblyPart> assembly;
-  for (std::size_t i = 0; i < set.parts.size(); ++i) {
-    cadgen::GeneratedPart& part = set.parts[i];
-    PartRecord& record = set.manifest.parts[i];
-    record.file.clear();
-    if (!record.gate.passed()) continue;  // never written as a final file
-    const fs::path stl = fs::path("parts") / (record.name + ".stl");
-    if (Status s = io::writeMesh(dir / stl, part.mesh); !s) return s;
-    record.file = stl.generic_string();
-    part.record.file = record.file;
-    if (part.gapMap) {
-      if (Status s = io::writeMesh(dir / "parts" / (record.name + "_gap.ply"), *part.gapMap); !s)
-        return s;
-    }
-    assembly.push_back({record.name, &part.mesh, Rigid3::Identity()});
-  }
-  if (!assembly.empty())
-    if (Status s = io::writeAssembly3mf(dir / "assembly.3mf", assembly); !s) return s;
-  return io::writePartsJson(dir / "parts.json", set.manifest);
-}
 
 nlohmann::json partSetJson(const fs::path& dir, const PartsManifest& m) {
   nlohmann::json parts = nlohmann::json::array();

@@ -12,7 +12,8 @@
 namespace exofit::cli {
 
 int writeSsmParts(const cadgen::ScissorsDesign& design, const std::string& dir,
-                  const SsmOutputOptions& o, const CommonOptions& common) {
+                  const SsmOutputOptions& o, const CommonOptions& common,
+                  nlohmann::json analysisJson) {
   const Result<Material> material = cadgen::findMaterial(o.material);
   if (!material) return reportError(material.error(), common);
   cadgen::ScissorsDesign d = design;
@@ -26,8 +27,11 @@ int writeSsmParts(const cadgen::ScissorsDesign& design, const std::string& dir,
                                     common.json ? ProgressCallback{} : terminalProgress());
   if (!set) return reportError(set.error(), common);
   if (Status s = writePartSet(dir, *set); !s) return reportError(s.error(), common);
+  const bool ok = allPartsPassed(set->manifest);
   if (common.json) {
-    nlohmann::json doc = partSetJson(dir, set->manifest);
+    nlohmann::json doc = std::move(analysisJson);
+    doc["status"] = ok ? "ok" : "failed";
+    doc["parts"] = partSetJson(dir, set->manifest);
     const ScissorsReport& r = *set->manifest.scissors;
     doc["scissors"] = {
         {"sphere_radius_mm", r.sphereRadiusMm},
@@ -43,7 +47,7 @@ int writeSsmParts(const cadgen::ScissorsDesign& design, const std::string& dir,
   } else {
     fmt::print("{}", partSetText(dir, set->manifest));
   }
-  return allPartsPassed(set->manifest) ? kExitOk : exitCodeFor(ErrorCode::PartFailedGate);
+  return ok ? kExitOk : exitCodeFor(ErrorCode::PartFailedGate);
 }
 
 }  // namespace exofit::cli

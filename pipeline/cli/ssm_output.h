@@ -3,6 +3,7 @@
 // checked for interference across θ2 on the meshes — written like `exofit cadgen` writes parts.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_support.h"
@@ -18,7 +19,9 @@ struct SsmOutputOptions {
 
 // Builds and writes the links of `design` (at the neutral pose θ2 = 90°, or mid-range when 90°
 // lies outside the limits) to `dir`; prints the summary (or --json). Returns the exit code.
+// With --json the document is `analysisJson` plus "parts" (the written set) and "scissors".
 int writeSsmParts(const cadgen::ScissorsDesign& design, const std::string& dir,
-                  const SsmOutputOptions& options, const CommonOptions& common);
+                  const SsmOutputOptions& options, const CommonOptions& common,
+                  nlohmann::json analysisJson);
 
 }  // namespace exofit::cli

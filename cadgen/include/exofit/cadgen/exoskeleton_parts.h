@@ -16,6 +16,8 @@
 #include "exofit/core/anatomy.h"
 #include "exofit/core/part_report.h"
 #include "exofit/core/progress.h"
+#include "exofit/core/subject_parameters.h"
+#include "exofit/core/subject_truth.h"
 
 namespace exofit::cadgen {
 
@@ -31,6 +33,15 @@ struct PartLayout {
   double ringPositionMm = 0.0;               // b1: GH → ring centre along A3; 0: mid-arm
   double ringClearanceMm = 3.0;              // inner ring bore = t + this
 };
+
+// The layout from params.json (issue 5): axes and joint centres carried from the body frame into
+// the scan frame (parameters.bodyFromSource), the ring at b1 along A3 with bore
+// ringInnerRadiusMm (= t + clearance). Errors: InvalidParameters (t ≤ 0, a ring bore below t).
+Result<PartLayout> layoutFromParameters(const SubjectParameters& parameters);
+
+// The layout from a truth file (development and tests): its axes, joint centres and t, ring
+// at mid-arm with `ringClearanceMm`. Errors: MissingData (no axes or no t).
+Result<PartLayout> layoutFromTruth(const SubjectTruth& truth, double ringClearanceMm = 3.0);
 
 // Which shoulder the device has (spec §6.1).
 enum class ShoulderKind { Serial, Scissors };

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The CAD stage as a library call (issue 7), for `exofit cadgen` and the `exofit design`
+// pipeline: from a body mesh and the subject's parameters to gated, fit-checked parts, and
+// the writing of parts/NAME.stl, assembly.3mf and parts.json.
+#pragma once
+
+#include <filesystem>
+
+#include "exofit/cadgen/exoskeleton_parts.h"
+#include "exofit/core/error.h"
+#include "exofit/core/mesh.h"
+#include "exofit/core/progress.h"
+#include "exofit/core/subject_parameters.h"
+
+namespace exofit::pipeline {
+
+struct PartDesignOptions {
+  cadgen::SkinSurfaceOptions skin = {};  // how the scan is closed into a skin (fill or wrap)
+  cadgen::CadgenOptions cadgen = {};     // g, w, voxel, bearing, material, shoulder kind, sizes
+};
+
+// Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
+// and fit-checks every part where `layout` puts it. Parts that fail keep their report and are
+// listed in manifest.failures. Errors: those of buildSkinSurface and generateParts.
+Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
+                                    const PartDesignOptions& options = {},
+                                    const ProgressCallback& progress = {});
+
+// The same from params.json's parameters (cadgen::layoutFromParameters). Errors: as above and
+// InvalidParameters from the layout.
+Result<cadgen::PartSet> designParts(const Mesh& scanMm, const SubjectParameters& parameters,
+                                    const PartDesignOptions& options = {},
+                                    const ProgressCallback& progress = {});
+
+// Writes `set` under `dir` (created if missing): parts/NAME.stl (binary, mm) for every part
+// that passed its gate, parts/NAME_gap.ply gap maps, assembly.3mf (every written part in place,
+// unit mm) and parts.json; fills each record's file field. A part that failed its gate is not
+// written as a final file; it stays in parts.json with its cause. Errors: OutputWriteFailed.
+Status writePartSet(const std::filesystem::path& dir, cadgen::PartSet& set);
+
+// True when every part passed its gate and its fit check and nothing failed to build.
+bool allPartsPassed(const PartsManifest& manifest);
+
+// designParts then writePartSet: the whole CAD stage of `exofit design`. The returned set holds
+// the meshes, names, gate and fit results; check allPartsPassed(set.manifest).
+Result<cadgen::PartSet> designAndWriteParts(const Mesh& scanMm, const SubjectParameters& parameters,
+                                            const std::filesystem::path& dir,
+                                            const PartDesignOptions& options = {},
+                                            const ProgressCallback& progress = {});
+
+}  // namespace exofit::pipeline
