@@ -44,7 +44,7 @@ void printParts(const cadgen::PartSet& set) {
     const PartRecord& r = p.record;
     const GateCheck* f = r.gate.firstFailure();
     std::printf("  %-20s %-6s %8zu faces  wall %5.2f mm", r.name.c_str(),
-                r.gate.passed() ? "ok" : "FAILED", p.mesh.faces.size(),
+                r.gate.passed() ? "ok" : "FAILED", std::size_t(p.mesh.faces.rows()),
                 r.gate.minWallMm.value_or(0.0));
     if (r.fit)
       std::printf("  fit mean %.2f p5 %.2f p95 %.2f mm, %.1f %% within", r.fit->meanMm, r.fit->p5Mm,
@@ -64,8 +64,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const test::SyntheticSubject subject = test::syntheticSubject();
-  std::printf("subject: synthetic right arm, %zu faces; voxel %.2f mm\n", subject.skin.faces.size(),
-              voxel);
+  std::printf("subject: synthetic right arm, %zu faces; voxel %.2f mm\n",
+              std::size_t(subject.skin.faces.rows()), voxel);
 
   const double cpu0 = cpuSeconds();
   const auto t0 = Clock::now();

@@ -5,11 +5,13 @@ exofit_test(pipeline
     cli_check_test.cpp
     cli_inspect_test.cpp
     cli_kinematics_test.cpp
+    part_design_test.cpp
     simulate_scan_cli_test.cpp
     ../support/cli_runner.cpp
     ../support/synthetic_subject.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
-  DEPS exofit::io exofit::kinematics nlohmann_json::nlohmann_json)
+  DEPS exofit::io exofit::kinematics exofit::pipeline exofit::cadgen
+       nlohmann_json::nlohmann_json)
 # The tests run the built CLI, so it must exist before they do.
 add_dependencies(exofit_pipeline_tests exofit)

@@ -70,5 +70,26 @@ TEST(Check, UnreadableInputExitsThree) {
   EXPECT_EQ(runCli({"check", fixture("box_20mm.stl"), "--min-wall", "-1"}).exitCode, kExitUsage);
 }
 
+TEST(Cadgen, NeedsParamsOrTruthButNotBoth) {
+  const std::string scan = fixture("box_20mm.stl");
+  EXPECT_EQ(runCli({"cadgen", "--scan", scan, "--out", "/tmp/never"}).exitCode, kExitUsage);
+  EXPECT_EQ(runCli({"cadgen", "--scan", scan, "--params", "a.json", "--truth", "b.json", "--out",
+                    "/tmp/never"})
+                .exitCode,
+            kExitUsage);
+  EXPECT_EQ(runCli({"cadgen", "--scan", scan, "--params", "/no/such/params.json", "--out",
+                    "/tmp/never"})
+                .exitCode,
+            kExitBadInput);
+}
+
+TEST(SsmOut, DesignTheFormulasForbidIsRefusedBeforeAnyPart) {
+  const test::TempDir dir;
+  const auto r = runCli({"ssm", "--alpha", "50", "--beta", "8", "--rhombi", "2", "--out",
+                         (dir / "ssm").string(), "--json"});
+  EXPECT_EQ(r.exitCode, kExitBadInput) << r.out << r.err;  // 2αn = 200° ≥ 180°
+  EXPECT_FALSE(std::filesystem::exists(dir / "ssm" / "parts.json"));
+}
+
 }  // namespace
 }  // namespace exofit
