@@ -5,6 +5,7 @@
 
 #include <numbers>
 #include <random>
+#include <string>
 
 namespace exofit::cadgen {
 namespace {
@@ -107,7 +108,12 @@ TEST_P(ScissorsFirstContact, FallsAtTheFormulaLimits) {
 
 INSTANTIATE_TEST_SUITE_P(SeveralDesigns, ScissorsFirstContact,
                          ::testing::Values(Params{35, 8, 2}, Params{30, 6, 2}, Params{40, 10, 1},
-                                           Params{25, 6, 3}, Params{20, 5, 4}, Params{35, 12, 2}));
+                                           Params{25, 6, 3}, Params{20, 5, 4}, Params{35, 12, 2}),
+                         [](const ::testing::TestParamInfo<Params>& i) {
+                           return "alpha" + std::to_string(int(i.param.alpha)) + "_beta" +
+                                  std::to_string(int(i.param.beta)) + "_n" +
+                                  std::to_string(i.param.n);
+                         });
 
 }  // namespace
 }  // namespace exofit::cadgen

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <string>
 
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/cadgen/part_gate.h"
@@ -70,7 +71,12 @@ TEST_P(ScissorsParts, DISABLED_EveryLinkPassesTheGate) {
 // The [C19] prototype and designs with other n, α, β.
 INSTANTIATE_TEST_SUITE_P(SeveralDesigns, ScissorsParts,
                          ::testing::Values(Params{35, 8, 2, 60}, Params{28, 6, 3, 90},
-                                           Params{40, 10, 1, 80}));
+                                           Params{40, 10, 1, 80}),
+                         [](const ::testing::TestParamInfo<Params>& i) {
+                           return "alpha" + std::to_string(int(i.param.alpha)) + "_beta" +
+                                  std::to_string(int(i.param.beta)) + "_n" +
+                                  std::to_string(i.param.n);
+                         });
 
 }  // namespace
 }  // namespace exofit::cadgen
