@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -324,8 +325,16 @@ Result<MorphTarget> readMorphTarget(const std::filesystem::path& file, Eigen::In
   std::vector<Eigen::Vector3d> offsets;
   Status parsed = forEachLine(*text, [&](std::string_view line, int number) -> Status {
     if (line.empty() || line.front() == '#') return {};
-    const auto fields = splitFields(line);
-    if (fields.size() != 4) return {};  // MakeHuman skips such lines too
+    // Up to five fields without allocating: targets have ~19000 lines each.
+    std::array<std::string_view, 5> fields;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < line.size() && count < fields.size();) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      const std::size_t start = i;
+      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+      if (i > start) fields[count++] = line.substr(start, i - start);
+    }
+    if (count != 4) return {};  // MakeHuman skips such lines too
     const auto index = parseInteger(fields[0]);
     if (!index) return objError(ErrorCode::MalformedFile, file, number, "bad vertex index");
     if (*index < 0 || *index >= vertexCount)

@@ -1,7 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
+find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(ZLIB REQUIRED)
 exofit_test(mannequin
   SOURCES
+    makehuman_assets_test.cpp
+    makehuman_morph_test.cpp
+    makehuman_pose_test.cpp
     makehuman_subject_test.cpp
+    makehuman_synthetic.cpp
     makehuman_test_data.cpp
-  DEPS exofit::mannequin nlohmann_json::nlohmann_json)
+  DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)

@@ -38,7 +38,7 @@ double ageFromYears(double years);
 // MakeHuman names it
 // ("macrodetails/height/male-young-averagemuscle-averageweight-maxheight.target").
 struct WeightedTarget {
-  std::string name;
+  std::string name = {};
   double weight = 0.0;
 };
 
@@ -59,7 +59,7 @@ bool inUpstreamAnomalyCorner(const MakeHumanMacros& macros);
 // A slider modifier ("measure-upperarm-length", "l-upperarm-fat", "torso-scale-horiz", …) and
 // its value in [−1, 1].
 struct ModifierValue {
-  std::string name;
+  std::string name = {};
   double value = 0.0;
 };
 

@@ -24,9 +24,9 @@ namespace exofit::mannequin {
 
 // What body to build and how to pose it.
 struct MakeHumanSubjectOptions {
-  MakeHumanMacros macros;                         // macro sliders (age ≥ 0.5)
-  std::vector<WeightedTarget> targets;            // extra targets with their weights
-  std::vector<ModifierValue> modifiers;           // slider modifiers, each in [−1, 1]
+  MakeHumanMacros macros = {};                    // macro sliders (age ≥ 0.5)
+  std::vector<WeightedTarget> targets = {};       // extra targets with their weights
+  std::vector<ModifierValue> modifiers = {};      // slider modifiers, each in [−1, 1]
   std::optional<ArmPose> pose = ArmPose{};        // nullopt: keep the rig's rest pose
   Side side = Side::Left;                         // the posed (scanned) arm
   std::string subjectId = "makehuman";            // name stored in the truth
