@@ -225,10 +225,13 @@ void expectConsistentTruth(const MakeHumanSubject& s, const MakeHumanSubjectOpti
   // The skin keeps hm08's numbering and quads, split in two.
   EXPECT_EQ(s.mesh.vertexCount(), 13380);
   EXPECT_EQ(s.mesh.faceCount(), 2 * 13378);
+  // hm08's body group is one closed, outward-oriented surface (a sphere: χ = 2).
   const ValidationReport report = validateMesh(s.mesh);
-  EXPECT_EQ(report.nonManifoldEdges, 0);
+  EXPECT_TRUE(report.closed);
+  EXPECT_EQ(report.eulerCharacteristic, 2);
   EXPECT_EQ(report.components, 1);
   EXPECT_TRUE(report.orientationConsistent);
+  EXPECT_GT(signedVolume(s.mesh), 3e7);  // mm³: tens of litres, positive = outward faces
 }
 
 TEST(MakeHumanSubject, TruthIsConsistentOnBothSides) {
