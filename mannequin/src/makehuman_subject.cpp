@@ -99,89 +99,95 @@ Result<detail::RayHit> skinHit(const Mesh& body, const Eigen::Vector3d& from,
   return *hit;
 }
 
-// The truth of the posed subject in the mesh frame (docs/makehuman.md, "Truth").
-Status fillTruth(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o,
-                 const Vertices& restMm, const Vertices& posedMm, const PosedArm& posed,
-                 MakeHumanSubject& s) {
-  const Side side = o.side;
+// The skin measurements the truth needs (mesh frame, mm).
+struct SkinMeasures {
+  detail::RayHit scFront, scBack;   // from the rig SC along ±anterior: P1, the back plate
+  detail::RayHit ghFront, ghBack;   // from GH along ±anterior (A2): P5, P6
+  double sectionPerimeterMm = 0.0;  // the mid-humerus section ⊥ A3
+};
+
+Result<SkinMeasures> measureSkin(const Mesh& body, const ArmJoints& j) {
   const Eigen::Vector3d anterior = Eigen::Vector3d::UnitZ();
-  const Rigid3 bodyFromMesh = makeHumanBodyFromMesh();
-  const ArmJoints& j = posed.joints;
-  const ArmAngles angles = measureArmAngles(j, side);
+  auto scFront = skinHit(body, j.sc, anterior, "SC_skin_anterior");
+  auto scBack = skinHit(body, j.sc, -anterior, "the back plate");
+  auto ghFront = skinHit(body, j.gh, anterior, "P5");
+  auto ghBack = skinHit(body, j.gh, -anterior, "P6");
+  for (const auto* h : {&scFront, &scBack, &ghFront, &ghBack})
+    if (!*h) return std::unexpected(h->error());
+  const Eigen::Vector3d humerus = (j.elbow - j.gh).normalized();
+  auto section =
+      detail::sectionLoopAround(body.vertices, body.faces, 0.5 * (j.gh + j.elbow), humerus);
+  if (!section)
+    return fail(ErrorCode::ProcessingFailed,
+                "no closed skin loop around the mid-humerus; the morph is too extreme to measure");
+  return SkinMeasures{*scFront, *scBack, *ghFront, *ghBack, detail::closedPerimeter(*section)};
+}
 
-  SubjectTruth& t = s.truth;
-  t.subjectId = o.subjectId;
-  t.generator = "exofit mannequin (MakeHuman hm08)";
-  t.side = side;
-  t.meshUnit = LengthUnit::Millimetre;
-  t.bodyFromMesh = bodyFromMesh;
+// Landmarks, axes and d1–d4, t (docs/makehuman.md, "Truth").
+void fillGeometry(const ArmJoints& j, const SkinMeasures& skin, SubjectTruth& t) {
+  const Eigen::Vector3d anterior = Eigen::Vector3d::UnitZ();
   t.joints = {.scMm = j.sc, .ghMm = j.gh, .elbowMm = j.elbow, .wristMm = j.wrist};
-
   // P1: the rig SC lies 5–7 cm deep, so the surface reference is the skin point straight
   // anterior of it; A1 (normal to the coronal plane through P1) is the same line for both.
-  auto front = skinHit(s.mesh, j.sc, anterior, "SC_skin_anterior");
-  auto back = skinHit(s.mesh, j.sc, -anterior, "the back plate");
-  auto deltoidFront = skinHit(s.mesh, j.gh, anterior, "P5");
-  auto deltoidBack = skinHit(s.mesh, j.gh, -anterior, "P6");
-  for (const auto* h : {&front, &back, &deltoidFront, &deltoidBack})
-    if (!*h) return std::unexpected(h->error());
-  t.landmarksMm[LandmarkId::P1] = front->point;
+  t.landmarksMm[LandmarkId::P1] = skin.scFront.point;
   t.landmarksMm[LandmarkId::P4] = j.gh;  // only its coronal projection is defined (A2 ∥ y)
   t.landmarksMm[LandmarkId::P4Prime] = j.gh;
-  t.landmarksMm[LandmarkId::P5] = deltoidFront->point;
-  t.landmarksMm[LandmarkId::P6] = deltoidBack->point;
+  t.landmarksMm[LandmarkId::P5] = skin.ghFront.point;
+  t.landmarksMm[LandmarkId::P6] = skin.ghBack.point;
   t.landmarksMm[LandmarkId::P8] = j.wrist;
   t.landmarksMm[LandmarkId::P11] = j.elbow;  // A3 ∩ A5
 
   const Eigen::Vector3d humerus = (j.elbow - j.gh).normalized();
-  const Eigen::Vector3d hinge = (j.elbow - j.gh).cross(j.wrist - j.elbow).normalized();
   t.axes = AxisSet{
-      .a1 = {front->point, anterior},
+      .a1 = {skin.scFront.point, anterior},
       .a2 = {j.gh, anterior},
       .a3 = {j.gh, humerus},
       .a4 = {j.gh, anterior.cross(humerus).normalized()},
-      .a5 = {j.elbow, hinge},
+      .a5 = {j.elbow, (j.elbow - j.gh).cross(j.wrist - j.elbow).normalized()},  // the rig hinge
   };
-
-  // [PM18] Table 3 with spec §3.1: d1 in the coronal plane (drop the anterior component).
+  // [PM18] Table 3 with spec §3.1: d1 in the coronal plane (the anterior component dropped),
+  // d2 from the back plate where A1 leaves the back.
   const Eigen::Vector3d scToGh = j.gh - j.sc;
-  const Eigen::Vector3d midHumerus = 0.5 * (j.gh + j.elbow);
-  auto section = detail::sectionLoopAround(s.mesh.vertices, s.mesh.faces, midHumerus, humerus);
-  if (!section)
-    return fail(ErrorCode::ProcessingFailed,
-                "no closed skin loop around the mid-humerus; the morph is too extreme to measure");
-  const double sectionPerimeter = detail::closedPerimeter(*section);
   t.dimensions = SubjectDimensions{
       .d1Mm = (scToGh - scToGh.dot(anterior) * anterior).norm(),
-      .d2Mm = (j.gh - back->point).dot(anterior),
+      .d2Mm = (j.gh - skin.scBack.point).dot(anterior),
       .d3Mm = (j.elbow - j.gh).norm(),
       .d4Mm = (j.wrist - j.elbow).norm(),
-      .tMm = sectionPerimeter / (2.0 * std::numbers::pi),
+      .tMm = skin.sectionPerimeterMm / (2.0 * std::numbers::pi),
   };
+}
 
-  t.pointsMm["SC_skin_anterior"] = front->point;
-  t.pointsMm["back_plate"] = back->point;
+// Named points: skin references, the other rig joints and the unposed arm.
+void fillPoints(const MakeHumanAssets& assets, Side side, const Vertices& posedMm,
+                const ArmJoints& j, const ArmJoints& other, const SkinMeasures& skin,
+                SubjectTruth& t) {
+  t.pointsMm["SC_skin_anterior"] = skin.scFront.point;
+  t.pointsMm["back_plate"] = skin.scBack.point;
   t.pointsMm["clavicle_tail"] = j.clavicleTail;
   t.pointsMm["hand_end"] = j.handEnd;
-  t.pointsMm["mid_humerus"] = midHumerus;
+  t.pointsMm["mid_humerus"] = 0.5 * (j.gh + j.elbow);
   for (const SkinLandmark& l : kSkinLandmarksLeft)
     t.pointsMm[l.name] = posedMm.row(sideVertex(assets, l.leftVertex, side)).transpose();
-  auto other = armJoints(assets, restMm, otherSide(side));
-  if (!other) return std::unexpected(other.error());
-  t.pointsMm["other_SC"] = other->sc;
-  t.pointsMm["other_GH"] = other->gh;
-  t.pointsMm["other_elbow"] = other->elbow;
-  t.pointsMm["other_wrist"] = other->wrist;
+  t.pointsMm["other_SC"] = other.sc;
+  t.pointsMm["other_GH"] = other.gh;
+  t.pointsMm["other_elbow"] = other.elbow;
+  t.pointsMm["other_wrist"] = other.wrist;
+}
 
+// Pose angles, degrees: measured, before posing and requested.
+void fillPose(const MakeHumanSubjectOptions& o, const PosedArm& posed, SubjectTruth& t) {
+  const ArmJoints& j = posed.joints;
+  const ArmAngles angles = measureArmAngles(j, o.side);
   const ArmAngles& rest = posed.restAngles;
-  const double lateral = side == Side::Left ? 1.0 : -1.0;
+  const Eigen::Vector3d scToGh = j.gh - j.sc;
+  const double lateral = o.side == Side::Left ? 1.0 : -1.0;
   t.pose = {
       {"abduction_deg", angles.abduction / kDeg},
       {"elevation_deg", angles.elevation / kDeg},
       {"elbow_flexion_deg", angles.elbowFlexion / kDeg},
       {"internal_rotation_deg", angles.internalRotation / kDeg},
       {"shoulder_flexion_deg", angles.shoulderFlexion / kDeg},
-      // Spec §3.1: γ1,rest = atan2(z_GH − z_SC, lateral x_GH − x_SC), body frame.
+      // Spec §3.1: γ1,rest = atan2(z_GH − z_SC, lateral (x_GH − x_SC)), body frame.
       {"clavicle_elevation_deg", std::atan2(scToGh.y(), lateral * scToGh.x()) / kDeg},
       {"rest_abduction_deg", rest.abduction / kDeg},
       {"rest_elbow_flexion_deg", rest.elbowFlexion / kDeg},
@@ -192,15 +198,20 @@ Status fillTruth(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o
     t.pose["requested_elbow_flexion_deg"] = o.pose->elbowFlexionRad / kDeg;
     t.pose["requested_internal_rotation_deg"] = o.pose->internalRotationRad / kDeg;
   }
+}
 
+// Generator settings, anthropometry and every applied target.
+void fillParameters(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o,
+                    const Vertices& restMm, const Vertices& posedMm, const ArmJoints& j,
+                    const SkinMeasures& skin, const MakeHumanSubject& s, SubjectTruth& t) {
   const MakeHumanMacros& m = o.macros;
-  const Eigen::AlignedBox3d restBox = boundingBox(restMm.topRows(assets.bodyVertexCount));
-  const double loopMm = loopPerimeter(assets, posedMm, kUpperArmLoopLeft, side);
-  std::vector<Eigen::Vector3d> loopPoints;
-  for (const int i : kUpperArmLoopLeft)
-    loopPoints.push_back(posedMm.row(sideVertex(assets, i, side)).transpose());
+  const Eigen::AlignedBox3d restBody = boundingBox(restMm.topRows(assets.bodyVertexCount));
+  const double loopMm = loopPerimeter(assets, posedMm, kUpperArmLoopLeft, o.side);
   Eigen::Vector3d loopCentre = Eigen::Vector3d::Zero();
-  for (const auto& p : loopPoints) loopCentre += p / static_cast<double>(loopPoints.size());
+  for (const int i : kUpperArmLoopLeft)
+    loopCentre += posedMm.row(sideVertex(assets, i, o.side)).transpose() /
+                  static_cast<double>(kUpperArmLoopLeft.size());
+  const Eigen::Vector3d humerus = j.elbow - j.gh;
   t.parameters = {
       {"gender", m.gender},
       {"age", m.age},
@@ -212,20 +223,23 @@ Status fillTruth(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o
       {"african", m.african},
       {"asian", m.asian},
       {"caucasian", m.caucasian},
-      {"stature_mm", restBox.sizes().y()},
-      {"sc_gh_3d_mm", scToGh.norm()},
-      {"sc_skin_depth_mm", front->distance},
+      {"stature_mm", restBody.sizes().y()},
+      {"sc_gh_3d_mm", (j.gh - j.sc).norm()},
+      {"sc_skin_depth_mm", skin.scFront.distance},
       {"upper_arm_loop_perimeter_mm", loopMm},
       {"upper_arm_loop_t_mm", loopMm / (2.0 * std::numbers::pi)},
-      {"upper_arm_loop_position", (loopCentre - j.gh).dot(humerus) / (j.elbow - j.gh).norm()},
-      {"upper_arm_section_perimeter_mm", sectionPerimeter},
-      {"wrist_loop_perimeter_mm", loopPerimeter(assets, posedMm, kWristLoopLeft, side)},
+      {"upper_arm_loop_position", (loopCentre - j.gh).dot(humerus) / humerus.squaredNorm()},
+      {"upper_arm_section_perimeter_mm", skin.sectionPerimeterMm},
+      {"wrist_loop_perimeter_mm", loopPerimeter(assets, posedMm, kWristLoopLeft, o.side)},
       {"ground_offset_dm", s.groundDm},
   };
   for (const ModifierValue& mod : o.modifiers) t.parameters["modifier:" + mod.name] = mod.value;
   for (const WeightedTarget& target : s.appliedTargets)
     t.parameters["target:" + target.name] = target.weight;
+}
 
+void fillProvenance(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o,
+                    SubjectTruth& t) {
   t.provenance = {
       {"source", "MakeHuman hm08 base mesh, default skeleton and weights, targets (CC0)"},
       {"asset_dir", std::filesystem::absolute(assets.directory).lexically_normal().string()},
@@ -240,7 +254,40 @@ Status fillTruth(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o
       {"pose", o.pose ? "LBS, T_a T_i T_e about rest-pose GH/elbow (docs/makehuman.md)"
                       : "MakeHuman rest pose"},
   };
+}
+
+// The truth of the posed subject in the mesh frame (docs/makehuman.md, "Truth").
+Status fillTruth(const MakeHumanAssets& assets, const MakeHumanSubjectOptions& o,
+                 const Vertices& restMm, const PosedArm& posed, MakeHumanSubject& s) {
+  auto skin = measureSkin(s.mesh, posed.joints);
+  if (!skin) return std::unexpected(skin.error());
+  auto other = armJoints(assets, restMm, otherSide(o.side));
+  if (!other) return std::unexpected(other.error());
+  SubjectTruth& t = s.truth;
+  t.subjectId = o.subjectId;
+  t.generator = "exofit mannequin (MakeHuman hm08)";
+  t.side = o.side;
+  t.meshUnit = LengthUnit::Millimetre;
+  t.bodyFromMesh = makeHumanBodyFromMesh();
+  fillGeometry(posed.joints, *skin, t);
+  fillPoints(assets, o.side, posed.vertices, posed.joints, *other, *skin, t);
+  fillPose(o, posed, t);
+  fillParameters(assets, o, restMm, posed.vertices, posed.joints, *skin, s, t);
+  fillProvenance(assets, o, t);
   return {};
+}
+
+// The body posed as requested, or kept in MakeHuman's rest pose.
+Result<PosedArm> poseOrKeep(const MakeHumanAssets& assets, const Vertices& restMm,
+                            const MakeHumanSubjectOptions& o) {
+  if (o.pose) return poseArm(assets, restMm, o.side, *o.pose);
+  auto j = armJoints(assets, restMm, o.side);
+  if (!j) return std::unexpected(j.error());
+  PosedArm kept;
+  kept.vertices = restMm;
+  kept.joints = *j;
+  kept.restAngles = measureArmAngles(*j, o.side);
+  return kept;
 }
 
 // splitmix64 (Steele, Lea, Flood 2014): the same stream on every platform and standard library.
@@ -292,27 +339,18 @@ Result<MakeHumanSubject> buildMakeHumanSubject(const MakeHumanAssets& assets,
   s.groundDm = meanOfVertices(restDm, assets.groups.at("joint-ground")).y();
   const Vertices restMm = toMeshFrameMm(restDm, s.groundDm);
   report("pose", 0.0);
-  PosedArm posed;
-  if (options.pose) {
-    auto p = poseArm(assets, restMm, options.side, *options.pose);
-    if (!p) return std::unexpected(p.error());
-    posed = std::move(*p);
-  } else {
-    auto j = armJoints(assets, restMm, options.side);
-    if (!j) return std::unexpected(j.error());
-    posed.vertices = restMm;
-    posed.joints = *j;
-    posed.restAngles = measureArmAngles(*j, options.side);
-  }
+  auto posed = poseOrKeep(assets, restMm, options);
+  if (!posed) return std::unexpected(posed.error());
   report("pose", 1.0);
   auto rest = armJoints(assets, restMm, options.side);
   if (!rest) return std::unexpected(rest.error());
   s.restJoints = *rest;
 
-  s.mesh.vertices = posed.vertices.topRows(assets.bodyVertexCount);
+  // The helper geometry (joint cubes, eyes, clothes helpers) goes only now.
+  s.mesh.vertices = posed->vertices.topRows(assets.bodyVertexCount);
   s.mesh.faces = assets.bodyTriangles;
   report("truth", 0.0);
-  if (Status ok = fillTruth(assets, options, restMm, posed.vertices, posed, s); !ok)
+  if (Status ok = fillTruth(assets, options, restMm, *posed, s); !ok)
     return std::unexpected(ok.error());
   report("truth", 1.0);
   return s;
