@@ -319,6 +319,27 @@ Rigid3 makeHumanBodyFromMesh() {
   return makeRigid(r, Eigen::Vector3d::Zero());
 }
 
+Status validateMakeHumanOptions(const MakeHumanSubjectOptions& options) {
+  if (auto macros = macroTargets(options.macros, options.anomaly); !macros)
+    return std::unexpected(macros.error());
+  for (const ModifierValue& m : options.modifiers)
+    if (!std::isfinite(m.value) || m.value < -1.0 || m.value > 1.0)
+      return fail(ErrorCode::InvalidArgument,
+                  fmt::format("modifier {} = {} is outside [−1, 1]", m.name, m.value));
+  if (options.pose) {
+    const double a = options.pose->abductionRad / kDeg, f = options.pose->elbowFlexionRad / kDeg,
+                 r = options.pose->internalRotationRad / kDeg;
+    if (!(a >= kMinAbductionDeg && a <= kMaxAbductionDeg && f >= kMinElbowFlexionDeg &&
+          f <= kMaxElbowFlexionDeg && std::abs(r) <= kMaxAbsInternalRotationDeg))
+      return fail(ErrorCode::InvalidArgument,
+                  fmt::format("pose {:.1f}°, {:.1f}°, {:.1f}° is outside the limits (abduction "
+                              "{}…{}°, elbow flexion {}…{}°, internal rotation ±{}°)",
+                              a, f, r, kMinAbductionDeg, kMaxAbductionDeg, kMinElbowFlexionDeg,
+                              kMaxElbowFlexionDeg, kMaxAbsInternalRotationDeg));
+  }
+  return {};
+}
+
 Result<MakeHumanSubject> buildMakeHumanSubject(const MakeHumanAssets& assets,
                                                const MakeHumanSubjectOptions& options,
                                                const ProgressCallback& progress) {

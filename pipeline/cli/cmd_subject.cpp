@@ -233,6 +233,11 @@ int runSubject(const SubjectOptions& o) {
   if (!o.listTargets && (o.out == o.truth || sameFile(o.out, o.truth)))
     return reportError({ErrorCode::InvalidArgument, "--out and --truth name the same file"},
                        o.common);
+  // Bad usage is reported before the assets are read.
+  auto options = subjectOptions(o);
+  if (!options) return reportError(options.error(), o.common);
+  if (Status ok = validateMakeHumanOptions(*options); !ok && !o.listTargets)
+    return reportError(ok.error(), o.common);
   const ProgressCallback progress = terminalProgress();
   progress("load assets", 0.0);
   auto assets = loadMakeHumanAssets(o.makehumanDir);
@@ -240,8 +245,6 @@ int runSubject(const SubjectOptions& o) {
   progress("load assets", 1.0);
   if (o.listTargets) return listTargets(*assets, o.common);
 
-  auto options = subjectOptions(o);
-  if (!options) return reportError(options.error(), o.common);
   auto subject = buildMakeHumanSubject(*assets, *options, progress);
   if (!subject) return reportError(subject.error(), o.common);
   for (const std::string& warning : subject->warnings) logWarning(warning);

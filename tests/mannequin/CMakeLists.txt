@@ -9,5 +9,5 @@ exofit_test(mannequin
     makehuman_pose_test.cpp
     makehuman_subject_test.cpp
     makehuman_synthetic.cpp
-    makehuman_test_data.cpp
+    ../support/makehuman_test_data.cpp
   DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)

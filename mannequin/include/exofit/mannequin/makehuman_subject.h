@@ -59,6 +59,10 @@ Vertices toMeshFrameMm(const Vertices& verticesDm, double groundDm);
 // +z (up) = +Y; proper (det +1). The translation is zero: the body origin is the mesh origin.
 Rigid3 makeHumanBodyFromMesh();
 
+// Checks what can be checked without the assets: the macro sliders (as macroTargets), the
+// modifier values and the pose limits of poseArm. Error: InvalidArgument naming the value.
+Status validateMakeHumanOptions(const MakeHumanSubjectOptions& options);
+
 // Builds, poses and measures one subject; `progress` hears "morph" (per target), "pose" and
 // "truth". Errors: InvalidArgument (parameters, targets, modifiers, pose), the read errors of
 // the targets (naming the file), ProcessingFailed (a ray or section that misses the skin, e.g.

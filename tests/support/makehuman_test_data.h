@@ -30,13 +30,14 @@ const mannequin::MakeHumanAssets* sharedMakeHumanAssets();
   GTEST_SKIP() << "MakeHuman assets not found at " << ::exofit::test::makeHumanAssetDir() \
                << " (shared data absent; see docs/makehuman.md)"
 
-// A sample mesh as stored: metres, floor at y = 0, polygons as written.
+// A mesh as stored in a PLY file: the file's numbers (the samples: metres, floor at y = 0) and
+// its polygons as written.
 struct SamplePly {
   Vertices verticesM;
   std::vector<std::vector<int>> faces;
 };
-// Reads a binary little-endian PLY with float x, y, z and "list uchar int" faces; nullopt with
-// a gtest failure on anything else.
+// Reads a binary little-endian PLY (any scalar types; x, y, z by name; list faces), keeping the
+// vertex order; nullopt with a gtest failure on anything else.
 std::optional<SamplePly> readSamplePly(const std::filesystem::path& path);
 
 // The sample's JSON document.
