@@ -16,15 +16,15 @@
 namespace exofit {
 namespace {
 
-struct Run {
+struct CliRun {
   int exitCode = -1;
   std::string out;  // stdout
 };
 
 // Runs the exofit binary with `args` (shell-quoted by the caller), stderr discarded.
-Run runExofit(const std::string& args) {
+CliRun runExofit(const std::string& args) {
   const std::string command = std::string("'") + EXOFIT_CLI_PATH + "' " + args + " 2>/dev/null";
-  Run run;
+  CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return run;
   std::array<char, 4096> buffer{};
@@ -52,7 +52,7 @@ std::filesystem::path tempDir(const std::string& name) {
 }
 
 TEST(CmdSubject, HelpTeachesTheParameters) {
-  const Run run = runExofit("subject --help");
+  const CliRun run = runExofit("subject --help");
   EXPECT_EQ(run.exitCode, 0);
   for (const char* word : {"gender", "age-years", "height", "realistic", "--pose", "35,90,10",
                            "--random-seed", "Example"})
@@ -68,14 +68,14 @@ TEST(CmdSubject, BadUsageIsExitTwoBeforeAnyFileIsRead) {
        {std::string("--set age=0.3"), std::string("--set gender=2"), std::string("--set size=1"),
         std::string("--set gender"), std::string("--pose 35,90"), std::string("--pose 35,200,10"),
         std::string("--modifier measure-upperarm-length=1.5")}) {
-    const Run run = runExofit("subject --makehuman /nonexistent " + args + outputs + " --json");
+    const CliRun run = runExofit("subject --makehuman /nonexistent " + args + outputs + " --json");
     EXPECT_EQ(run.exitCode, 2) << args;
     const auto doc = nlohmann::json::parse(run.out, nullptr, false);
     ASSERT_FALSE(doc.is_discarded()) << args << ": " << run.out;
     EXPECT_EQ(doc["error"]["code"], "invalid_argument") << args;
   }
   EXPECT_EQ(runExofit("subject --makehuman /nonexistent").exitCode, 2);  // no --out/--truth
-  const Run missing = runExofit("subject --makehuman /nonexistent" + outputs + " --json");
+  const CliRun missing = runExofit("subject --makehuman /nonexistent" + outputs + " --json");
   EXPECT_EQ(missing.exitCode, 3);
   EXPECT_EQ(nlohmann::json::parse(missing.out)["error"]["code"], "file_not_found");
   EXPECT_FALSE(std::filesystem::exists(dir / "a.ply"));
@@ -91,7 +91,7 @@ TEST(CmdSubject, WritesTheSampleBodyAndItsTruth) {
                            "' --set gender=1 --pose 35,90,10 --id m_avg --out '" +
                            (dir / "m.ply").string() + "' --truth '" + (dir / "m.json").string() +
                            "' --json";
-  const Run run = runExofit(args);
+  const CliRun run = runExofit(args);
   ASSERT_EQ(run.exitCode, 0) << run.out;
   const auto summary = nlohmann::json::parse(run.out);
   EXPECT_EQ(summary["status"], "ok");
@@ -130,7 +130,7 @@ TEST(CmdSubject, RandomSeedAndListTargets) {
   const auto assets = test::makeHumanAssetDir();
   if (!std::filesystem::exists(assets)) GTEST_SKIP() << "MakeHuman assets not found at " << assets;
   const auto dir = tempDir("random");
-  const Run run = runExofit("subject --makehuman '" + assets.string() +
+  const CliRun run = runExofit("subject --makehuman '" + assets.string() +
                             "' --random-seed 5 --side right --out '" + (dir / "r.stl").string() +
                             "' --truth '" + (dir / "r.json").string() + "' --json");
   ASSERT_EQ(run.exitCode, 0) << run.out;
@@ -142,7 +142,7 @@ TEST(CmdSubject, RandomSeedAndListTargets) {
   ASSERT_TRUE(truth);
   EXPECT_EQ(truth->provenance.at("random_seed"), "5");
 
-  const Run list = runExofit("subject --makehuman '" + assets.string() + "' --list-targets --json");
+  const CliRun list = runExofit("subject --makehuman '" + assets.string() + "' --list-targets --json");
   ASSERT_EQ(list.exitCode, 0);
   const auto listed = nlohmann::json::parse(list.out);
   EXPECT_NE(std::ranges::find(listed["modifiers"], "measure-upperarm-length"),
