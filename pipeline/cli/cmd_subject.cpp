@@ -283,8 +283,8 @@ Parameters (--set KEY=VALUE, all in [0, 1], default 0.5):
                refused (the child targets are not in the staged assets); or age-years=40
   muscle       0 minimal, 0.5 average, 1 maximal tone (changes arm thickness, not joints)
   weight       0 minimal, 0.5 average, 1 maximal mass (changes arm thickness, not joints)
-  height       realistic adults: men 0.3-0.7 (about 160-195 cm), women 0.4-0.65 (about
-               150-180 cm); 0 and 1 give dwarfs and giants (a warning)
+  height       realistic adults: men 0.3-0.7 (158-202 cm), women 0.4-0.65 (152-181 cm);
+               0.5 gives 173 / 159 cm; outside those ranges dwarfs and giants (a warning)
   proportions  0 uncommon, 0.5 regular, 1 idealised
   african, asian, caucasian   race shares (default 1/3 each; unset ones share the remainder)
   age > 0.5 with muscle > 0.5, weight > 0.5 and height < 0.5 hits two nearly empty upstream
