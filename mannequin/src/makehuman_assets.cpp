@@ -321,11 +321,11 @@ Result<MakeHumanAssets> loadMakeHumanAssets(const std::filesystem::path& directo
 Result<MorphTarget> readMorphTarget(const std::filesystem::path& file, Eigen::Index vertexCount) {
   auto text = detail::readMaybeGzipFile(file);
   if (!text) return std::unexpected(text.error());
+  // Plain arrays: a target has ~19 000 lines and this loop also runs in Debug test builds.
   std::vector<int> indices;
-  std::vector<Eigen::Vector3d> offsets;
+  std::vector<double> offsets;
   Status parsed = forEachLine(*text, [&](std::string_view line, int number) -> Status {
     if (line.empty() || line.front() == '#') return {};
-    // Up to five fields without allocating: targets have ~19000 lines each.
     std::array<std::string_view, 5> fields;
     std::size_t count = 0;
     for (std::size_t i = 0; i < line.size() && count < fields.size();) {
@@ -341,24 +341,21 @@ Result<MorphTarget> readMorphTarget(const std::filesystem::path& file, Eigen::In
       return objError(
           ErrorCode::IndexOutOfRange, file, number,
           fmt::format("vertex {} past the base mesh's {} vertices", *index, vertexCount));
-    Eigen::Vector3d d;
-    for (int k = 0; k < 3; ++k) {
-      const auto value = parseDouble(fields[k + 1]);
+    for (int k = 1; k <= 3; ++k) {
+      const auto value = parseDouble(fields[k]);
       if (!value) return objError(ErrorCode::MalformedFile, file, number, "bad offset number");
       if (!std::isfinite(*value))
         return objError(ErrorCode::NonFiniteValue, file, number, "non-finite offset");
-      d[k] = *value;
+      offsets.push_back(*value);
     }
     indices.push_back(static_cast<int>(*index));
-    offsets.push_back(d);
     return {};
   });
   if (!parsed) return std::unexpected(parsed.error());
   MorphTarget target;
+  target.offsetsDm =
+      Eigen::Map<const Vertices>(offsets.data(), static_cast<Eigen::Index>(indices.size()), 3);
   target.indices = std::move(indices);
-  target.offsetsDm.resize(static_cast<Eigen::Index>(offsets.size()), 3);
-  for (std::size_t i = 0; i < offsets.size(); ++i)
-    target.offsetsDm.row(static_cast<Eigen::Index>(i)) = offsets[i].transpose();
   return target;
 }
 

@@ -2,6 +2,7 @@
 #include "makehuman_geometry.h"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -12,22 +13,34 @@ namespace exofit::mannequin::detail {
 
 std::optional<RayHit> firstRayHit(const Vertices& vertices, const Faces& triangles,
                                   const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+  // Möller–Trumbore on raw doubles (it runs over every triangle, also in Debug test builds):
+  // solve origin + s·d = a + β e1 + γ e2.
+  using V3 = std::array<double, 3>;
+  auto sub = [](const double* p, const double* q) {
+    return V3{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+  };
+  auto cross = [](const V3& p, const V3& q) {
+    return V3{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+  };
+  auto dot = [](const V3& p, const V3& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; };
+  const V3 d{direction.x(), direction.y(), direction.z()};
+  const V3 o{origin.x(), origin.y(), origin.z()};
+  const double* v = vertices.data();
   std::optional<RayHit> best;
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
-    const Eigen::Vector3d a = vertices.row(triangles(t, 0)).transpose();
-    const Eigen::Vector3d e1 = vertices.row(triangles(t, 1)).transpose() - a;
-    const Eigen::Vector3d e2 = vertices.row(triangles(t, 2)).transpose() - a;
-    // Möller–Trumbore: solve origin + s·d = a + β e1 + γ e2.
-    const Eigen::Vector3d p = direction.cross(e2);
-    const double det = e1.dot(p);
-    if (std::abs(det) < 1e-14 * e1.norm() * e2.norm() * direction.norm()) continue;
-    const Eigen::Vector3d q = origin - a;
-    const double beta = q.dot(p) / det;
+    const double* a = v + 3 * triangles(t, 0);
+    const V3 e1 = sub(v + 3 * triangles(t, 1), a);
+    const V3 e2 = sub(v + 3 * triangles(t, 2), a);
+    const V3 p = cross(d, e2);
+    const double det = dot(e1, p);
+    if (std::abs(det) < 1e-14 * std::sqrt(dot(e1, e1) * dot(e2, e2) * dot(d, d))) continue;
+    const V3 q = sub(o.data(), a);
+    const double beta = dot(q, p) / det;
     if (beta < 0.0 || beta > 1.0) continue;
-    const Eigen::Vector3d r = q.cross(e1);
-    const double gamma = direction.dot(r) / det;
+    const V3 r = cross(q, e1);
+    const double gamma = dot(d, r) / det;
     if (gamma < 0.0 || beta + gamma > 1.0) continue;
-    const double s = e2.dot(r) / det;
+    const double s = dot(e2, r) / det;
     if (s <= 0.0 || (best && s >= best->distance)) continue;
     best = RayHit{origin + s * direction, s};
   }
@@ -39,19 +52,26 @@ std::optional<std::vector<Eigen::Vector3d>> sectionLoopAround(const Vertices& ve
                                                               const Eigen::Vector3d& centre,
                                                               const Eigen::Vector3d& normal) {
   using EdgeKey = std::pair<int, int>;
-  auto side = [&](int v) { return (vertices.row(v).transpose() - centre).dot(normal); };
+  // Signed distances once, on raw rows (this runs over the whole body, also in Debug builds).
+  std::vector<double> distance(static_cast<std::size_t>(vertices.rows()));
+  const double* v = vertices.data();
+  const double c = centre.dot(normal);
+  for (std::size_t i = 0; i < distance.size(); ++i)
+    distance[i] = v[3 * i] * normal.x() + v[3 * i + 1] * normal.y() + v[3 * i + 2] * normal.z() - c;
+  auto side = [&](int i) { return distance[static_cast<std::size_t>(i)]; };
   // Each cut triangle links the crossing points on two of its edges; a crossing point is
   // named by its edge, so neighbouring triangles share it. A vertex on the plane counts as
   // above, which keeps every cut triangle at exactly two crossing edges.
   std::map<EdgeKey, std::vector<EdgeKey>> links;
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
+    const bool above[3] = {side(triangles(t, 0)) >= 0.0, side(triangles(t, 1)) >= 0.0,
+                           side(triangles(t, 2)) >= 0.0};
+    if (above[0] == above[1] && above[1] == above[2]) continue;
     std::vector<EdgeKey> crossed;
     for (int k = 0; k < 3; ++k) {
       const int a = triangles(t, k), b = triangles(t, (k + 1) % 3);
-      if ((side(a) >= 0.0) != (side(b) >= 0.0))
-        crossed.emplace_back(std::min(a, b), std::max(a, b));
+      if (above[k] != above[(k + 1) % 3]) crossed.emplace_back(std::min(a, b), std::max(a, b));
     }
-    if (crossed.size() != 2) continue;
     links[crossed[0]].push_back(crossed[1]);
     links[crossed[1]].push_back(crossed[0]);
   }

@@ -171,8 +171,11 @@ Result<Vertices> morphVertices(const MakeHumanAssets& assets,
                                                           (assets.directory / "targets").string()));
     auto target = readMorphTarget(file->second, assets.vertexCount());
     if (!target) return std::unexpected(target.error());
+    // Raw rows (both matrices are row-major #×3): this loop also runs in Debug test builds.
+    const double* offsets = target->offsetsDm.data();
+    double* out = v.data();
     for (std::size_t i = 0; i < target->indices.size(); ++i)
-      v.row(target->indices[i]) += t.weight * target->offsetsDm.row(static_cast<Eigen::Index>(i));
+      for (int c = 0; c < 3; ++c) out[3 * target->indices[i] + c] += t.weight * offsets[3 * i + c];
   }
   if (progress) progress("morph", 1.0);
   return v;
