@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -142,19 +143,36 @@ Result<PosedArm> poseArm(const MakeHumanAssets& assets, const Vertices& rest, Si
       boneMotion[b] = &out.humerusFromRest;
   }
 
-  // Linear blend skinning: v' = Σ_b w_b M_b v, weights normalised per vertex.
+  // Linear blend skinning: v' = Σ_b w_b M_b v, weights normalised per vertex. Raw 3×4
+  // row-major matrices: the loop covers every vertex, also in Debug test builds.
+  using Affine34 = std::array<double, 12>;
+  auto rows34 = [](const Rigid3& m) {
+    Affine34 a{};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) a[4 * r + c] = m.matrix()(r, c);
+    return a;
+  };
+  const Affine34 identity = rows34(Rigid3::Identity()), humerusRows = rows34(out.humerusFromRest),
+                 forearmRows = rows34(out.forearmFromRest);
   out.vertices = rest;
   const SkinWeights& skin = assets.skin;
+  double* posedRows = out.vertices.data();
   for (Eigen::Index v = 0; v < rest.rows(); ++v) {
-    Eigen::Matrix<double, 3, 4> blend = Eigen::Matrix<double, 3, 4>::Zero();
+    Affine34 blend{};
     bool moves = false;
     for (int k = skin.offsets[v]; k < skin.offsets[v + 1]; ++k) {
-      const Rigid3* m = boneMotion[skin.bones[k]];
-      moves = moves || m != nullptr;
-      blend += skin.weights[k] *
-               (m ? m->matrix().topRows<3>() : Rigid3::Identity().matrix().topRows<3>());
+      const Rigid3* motion = boneMotion[skin.bones[k]];
+      moves = moves || motion != nullptr;
+      const Affine34& m = motion == nullptr                ? identity
+                          : motion == &out.humerusFromRest ? humerusRows
+                                                           : forearmRows;
+      for (int i = 0; i < 12; ++i) blend[i] += skin.weights[k] * m[i];
     }
-    if (moves) out.vertices.row(v) = (blend * rest.row(v).transpose().homogeneous()).transpose();
+    if (!moves) continue;
+    double* p = posedRows + 3 * v;
+    const double x = p[0], y = p[1], z = p[2];
+    for (int r = 0; r < 3; ++r)
+      p[r] = blend[4 * r] * x + blend[4 * r + 1] * y + blend[4 * r + 2] * z + blend[4 * r + 3];
   }
 
   // [SOURCE.md] posed truth: SC and GH unchanged, elbow' = T_a·T_i·elbow,

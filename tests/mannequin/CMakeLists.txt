@@ -9,5 +9,13 @@ exofit_test(mannequin
     makehuman_pose_test.cpp
     makehuman_subject_test.cpp
     makehuman_synthetic.cpp
+    makehuman_truth_checks.cpp
     ../support/makehuman_test_data.cpp
   DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)
+exofit_test(mannequin_slow
+  SOURCES
+    makehuman_slow_test.cpp
+    makehuman_truth_checks.cpp
+    ../support/makehuman_test_data.cpp
+  DEPS exofit::mannequin nlohmann_json::nlohmann_json
+  LABELS slow)
