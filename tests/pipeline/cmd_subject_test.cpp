@@ -1,58 +1,29 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // exofit subject, run as a user runs it: the built binary, its exit codes, files and JSON.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
-#include <fstream>
+#include <algorithm>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "cli_runner.h"
+#include "exofit/core/error.h"
 #include "exofit/io/truth_json.h"
 #include "makehuman_test_data.h"
+#include "test_files.h"
 
 namespace exofit {
 namespace {
 
-struct CliRun {
-  int exitCode = -1;
-  std::string out;  // stdout
-};
+using test::runCli;
 
-// Runs the exofit binary with `args` (shell-quoted by the caller), stderr discarded.
-CliRun runExofit(const std::string& args) {
-  const std::string command = std::string("'") + EXOFIT_CLI_PATH + "' " + args + " 2>/dev/null";
-  CliRun run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer{};
-  std::size_t got = 0;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    run.out.append(buffer.data(), got);
-  const int status = ::pclose(pipe);
-  run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-std::string readBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("exofit_cmd_subject_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+// `exofit subject --makehuman DIR` followed by `args`.
+std::vector<std::string> subjectArgs(const std::string& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), {"subject", "--makehuman", dir});
+  return args;
 }
 
 TEST(CmdSubject, HelpTeachesTheParameters) {
-  const CliRun run = runExofit("subject --help");
+  const auto run = runCli({"subject", "--help"});
   EXPECT_EQ(run.exitCode, 0);
   for (const char* word : {"gender", "age-years", "height", "realistic", "--pose", "35,90,10",
                            "--random-seed", "Example"})
@@ -60,24 +31,31 @@ TEST(CmdSubject, HelpTeachesTheParameters) {
 }
 
 TEST(CmdSubject, BadUsageIsExitTwoBeforeAnyFileIsRead) {
-  const auto dir = tempDir("usage");
-  const std::string outputs =
-      " --out '" + (dir / "a.ply").string() + "' --truth '" + (dir / "a.json").string() + "'";
+  const test::TempDir dir("exofit_cmd_subject");
+  const std::vector<std::string> outputs{"--out", (dir / "a.ply").string(), "--truth",
+                                         (dir / "a.json").string(), "--json"};
   // The folder does not exist, yet the parameter error comes first.
-  for (const std::string& args :
-       {std::string("--set age=0.3"), std::string("--set gender=2"), std::string("--set size=1"),
-        std::string("--set gender"), std::string("--pose 35,90"), std::string("--pose 35,200,10"),
-        std::string("--modifier measure-upperarm-length=1.5")}) {
-    const CliRun run = runExofit("subject --makehuman /nonexistent " + args + outputs + " --json");
-    EXPECT_EQ(run.exitCode, 2) << args;
+  for (const std::vector<std::string>& bad :
+       std::vector<std::vector<std::string>>{{"--set", "age=0.3"},
+                                             {"--set", "gender=2"},
+                                             {"--set", "size=1"},
+                                             {"--set", "gender"},
+                                             {"--pose", "35,90"},
+                                             {"--pose", "35,200,10"},
+                                             {"--modifier", "measure-upperarm-length=1.5"}}) {
+    std::vector<std::string> args = subjectArgs("/nonexistent", bad);
+    args.insert(args.end(), outputs.begin(), outputs.end());
+    const auto run = runCli(args);
+    EXPECT_EQ(run.exitCode, kExitUsage) << bad[1] << "\n" << run.err;
     const auto doc = nlohmann::json::parse(run.out, nullptr, false);
-    ASSERT_FALSE(doc.is_discarded()) << args << ": " << run.out;
-    EXPECT_EQ(doc["error"]["code"], "invalid_argument") << args;
+    ASSERT_FALSE(doc.is_discarded()) << bad[1] << ": " << run.out;
+    EXPECT_EQ(doc["error"]["code"], "invalid_argument") << bad[1];
   }
-  EXPECT_EQ(runExofit("subject --makehuman /nonexistent").exitCode, 2);  // no --out/--truth
-  const CliRun missing = runExofit("subject --makehuman /nonexistent" + outputs + " --json");
-  EXPECT_EQ(missing.exitCode, 3);
+  EXPECT_EQ(runCli(subjectArgs("/nonexistent", {})).exitCode, kExitUsage);  // no --out/--truth
+  const auto missing = runCli(subjectArgs("/nonexistent", outputs));
+  EXPECT_EQ(missing.exitCode, kExitBadInput);
   EXPECT_EQ(nlohmann::json::parse(missing.out)["error"]["code"], "file_not_found");
+  EXPECT_NE(missing.err.find("/nonexistent"), std::string::npos) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "a.ply"));
 }
 
@@ -86,13 +64,12 @@ TEST(CmdSubject, WritesTheSampleBodyAndItsTruth) {
   const auto sample = test::makeHumanSampleDir() / "m_avg.ply";
   if (!std::filesystem::exists(assets) || !std::filesystem::exists(sample))
     GTEST_SKIP() << "MakeHuman assets or samples not found under " << EXOFIT_SHARED_DATA_DIR;
-  const auto dir = tempDir("sample");
-  const std::string args = "subject --makehuman '" + assets.string() +
-                           "' --set gender=1 --pose 35,90,10 --id m_avg --out '" +
-                           (dir / "m.ply").string() + "' --truth '" + (dir / "m.json").string() +
-                           "' --json";
-  const CliRun run = runExofit(args);
-  ASSERT_EQ(run.exitCode, 0) << run.out;
+  const test::TempDir dir("exofit_cmd_subject");
+  const auto args = subjectArgs(
+      assets.string(), {"--set", "gender=1", "--pose", "35,90,10", "--id", "m_avg", "--out",
+                        (dir / "m.ply").string(), "--truth", (dir / "m.json").string(), "--json"});
+  const auto run = runCli(args);
+  ASSERT_EQ(run.exitCode, kExitOk) << run.err;
   const auto summary = nlohmann::json::parse(run.out);
   EXPECT_EQ(summary["status"], "ok");
   EXPECT_EQ(summary["mesh"]["vertices"], 13380);
@@ -120,30 +97,29 @@ TEST(CmdSubject, WritesTheSampleBodyAndItsTruth) {
   EXPECT_EQ(truth->subjectId, "m_avg");
 
   // Same command, same bytes.
-  const std::string again = args;
-  const std::string first = readBytes(dir / "m.ply") + readBytes(dir / "m.json");
-  ASSERT_EQ(runExofit(again).exitCode, 0);
-  EXPECT_EQ(readBytes(dir / "m.ply") + readBytes(dir / "m.json"), first);
+  const std::string first = test::readBytes(dir / "m.ply") + test::readBytes(dir / "m.json");
+  ASSERT_EQ(runCli(args).exitCode, kExitOk);
+  EXPECT_EQ(test::readBytes(dir / "m.ply") + test::readBytes(dir / "m.json"), first);
 }
 
 TEST(CmdSubject, RandomSeedAndListTargets) {
   const auto assets = test::makeHumanAssetDir();
   if (!std::filesystem::exists(assets)) GTEST_SKIP() << "MakeHuman assets not found at " << assets;
-  const auto dir = tempDir("random");
-  const CliRun run = runExofit("subject --makehuman '" + assets.string() +
-                            "' --random-seed 5 --side right --out '" + (dir / "r.stl").string() +
-                            "' --truth '" + (dir / "r.json").string() + "' --json");
-  ASSERT_EQ(run.exitCode, 0) << run.out;
+  const test::TempDir dir("exofit_cmd_subject");
+  const auto run = runCli(subjectArgs(
+      assets.string(), {"--random-seed", "5", "--side", "right", "--out", (dir / "r.stl").string(),
+                        "--truth", (dir / "r.json").string(), "--json"}));
+  ASSERT_EQ(run.exitCode, kExitOk) << run.err;
   const auto summary = nlohmann::json::parse(run.out);
   EXPECT_EQ(summary["side"], "right");  // the explicit side overrides the draw
   EXPECT_EQ(summary["subject_id"], "makehuman_seed5");
   EXPECT_TRUE(std::filesystem::exists(dir / "r.stl"));
   const auto truth = io::readTruth(dir / "r.json");
-  ASSERT_TRUE(truth);
+  ASSERT_TRUE(truth) << truth.error().message;
   EXPECT_EQ(truth->provenance.at("random_seed"), "5");
 
-  const CliRun list = runExofit("subject --makehuman '" + assets.string() + "' --list-targets --json");
-  ASSERT_EQ(list.exitCode, 0);
+  const auto list = runCli(subjectArgs(assets.string(), {"--list-targets", "--json"}));
+  ASSERT_EQ(list.exitCode, kExitOk) << list.err;
   const auto listed = nlohmann::json::parse(list.out);
   EXPECT_NE(std::ranges::find(listed["modifiers"], "measure-upperarm-length"),
             listed["modifiers"].end());
