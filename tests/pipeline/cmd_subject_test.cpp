@@ -85,7 +85,7 @@ TEST(CmdSubject, WritesTheSampleBodyAndItsTruth) {
   ASSERT_TRUE(truth) << truth.error().message;
   const auto doc = test::readSampleJson(test::makeHumanSampleDir() / "m_avg.json");
   const auto& left = doc["ground_truth_posed"]["L"];
-  auto metres = [](const nlohmann::json& a) {
+  auto metres = [](const nlohmann::json& a) -> Eigen::Vector3d {
     return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()) * 1000.0;
   };
   EXPECT_LT((truth->joints.ghMm - metres(left["GH"])).norm(), 0.01);
