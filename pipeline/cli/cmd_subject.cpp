@@ -234,6 +234,22 @@ int runSubject(const SubjectOptions& o) {
     return reportError({ErrorCode::InvalidArgument, "--out and --truth name the same file"},
                        o.common);
   // Bad usage is reported before the assets are read.
+  if (!o.listTargets) {
+    const auto format = io::meshFormatFromPath(o.out);
+    if (!format || *format == io::MeshFormat::Gltf || *format == io::MeshFormat::Glb)
+      return reportError({ErrorCode::InvalidArgument,
+                          fmt::format("--out {}: write .ply, .stl, .obj, .off or .3mf", o.out)},
+                         o.common);
+  }
+  if (!o.listTargets)
+    for (const std::string& output : {o.out, o.truth}) {
+      const std::filesystem::path folder = std::filesystem::path(output).parent_path();
+      if (!folder.empty() && !std::filesystem::is_directory(folder))
+        return reportError({ErrorCode::OutputWriteFailed,
+                            fmt::format("{}: the folder {} does not exist; create it first", output,
+                                        folder.string())},
+                           o.common);
+    }
   auto options = subjectOptions(o);
   if (!options) return reportError(options.error(), o.common);
   if (Status ok = validateMakeHumanOptions(*options); !ok && !o.listTargets)
@@ -254,8 +270,11 @@ int runSubject(const SubjectOptions& o) {
   progress("write", 0.0);
   if (Status ok = io::writeMesh(o.out, subject->mesh); !ok)
     return reportError(ok.error(), o.common);
-  if (Status ok = io::writeTruth(o.truth, subject->truth); !ok)
+  if (Status ok = io::writeTruth(o.truth, subject->truth); !ok) {
+    std::error_code ignored;
+    std::filesystem::remove(o.out, ignored);  // no mesh without its truth
     return reportError(ok.error(), o.common);
+  }
   progress("write", 1.0);
   printSummary(o, *subject);
   return kExitOk;

@@ -52,6 +52,18 @@ TEST(CmdSubject, BadUsageIsExitTwoBeforeAnyFileIsRead) {
     EXPECT_EQ(doc["error"]["code"], "invalid_argument") << bad[1];
   }
   EXPECT_EQ(runCli(subjectArgs("/nonexistent", {})).exitCode, kExitUsage);  // no --out/--truth
+  EXPECT_EQ(runCli(subjectArgs("/nonexistent", {"--out", (dir / "a.xyz").string(), "--truth",
+                                                (dir / "a.json").string()}))
+                .exitCode,
+            kExitUsage);
+  EXPECT_EQ(runCli(subjectArgs("/nonexistent", {"--out", (dir / "a.ply").string(), "--truth",
+                                                (dir / "a.ply").string()}))
+                .exitCode,
+            kExitUsage);
+  EXPECT_EQ(runCli(subjectArgs("/nonexistent", {"--out", (dir / "no/a.ply").string(), "--truth",
+                                                (dir / "a.json").string()}))
+                .exitCode,
+            kExitProcessing);
   const auto missing = runCli(subjectArgs("/nonexistent", outputs));
   EXPECT_EQ(missing.exitCode, kExitBadInput);
   EXPECT_EQ(nlohmann::json::parse(missing.out)["error"]["code"], "file_not_found");
