@@ -365,10 +365,12 @@ Result<std::string> resolveTargetName(const MakeHumanAssets& assets, std::string
   if (endsWith(key, ".gz")) key.resize(key.size() - 3);
   if (!endsWith(key, ".target")) key += ".target";
   if (assets.targets.contains(key)) return key;
-  // A bare stem ("measure-upperarm-length-incr") is accepted when one file carries it.
+  // A bare stem ("measure-upperarm-length-incr") is accepted when one file carries it, and so
+  // is a path to the file inside the folder (".../targets/measure/…").
   std::vector<std::string> matches;
   for (const auto& [indexed, file] : assets.targets)
-    if (indexed == key || endsWith(indexed, "/" + key)) matches.push_back(indexed);
+    if (endsWith(indexed, "/" + key) || endsWith(key, "/targets/" + indexed))
+      matches.push_back(indexed);
   if (matches.size() == 1) return matches.front();
   if (matches.empty())
     return fail(

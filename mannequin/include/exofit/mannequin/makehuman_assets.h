@@ -84,8 +84,8 @@ Result<MorphTarget> readMorphTarget(const std::filesystem::path& file, Eigen::In
 
 // The file of the target named `name` in the folder's index. `name` may be the indexed name
 // ("measure/measure-upperarm-length-incr.target"), that name without ".target" or with
-// ".target.gz", prefixed with "targets/", or a bare file stem that is unique in the folder
-// ("measure-upperarm-length-incr"). Error: InvalidArgument naming the target and how to list
+// ".target.gz", prefixed with "targets/" or with the path of the folder's targets/, or a bare
+// file stem that is unique in the folder ("measure-upperarm-length-incr"). Error: InvalidArgument naming the target and how to list
 // the available ones.
 Result<std::string> resolveTargetName(const MakeHumanAssets& assets, std::string_view name);
 
