@@ -166,9 +166,10 @@ TEST(MakeHumanAssets, ResolvesTargetNames) {
   writeSyntheticAssets(dir);
   const auto assets = loadMakeHumanAssets(dir);
   ASSERT_TRUE(assets) << assets.error().message;
-  for (const char* name : {"measure/measure-test-incr.target", "measure/measure-test-incr",
-                           "measure/measure-test-incr.target.gz",
-                           "targets/measure/measure-test-incr.target", "measure-test-incr"})
+  for (const char* name :
+       {"measure/measure-test-incr.target", "measure/measure-test-incr",
+        "measure/measure-test-incr.target.gz", "targets/measure/measure-test-incr.target",
+        "measure-test-incr", "/somewhere/assets/targets/measure/measure-test-incr.target.gz"})
     EXPECT_EQ(resolveTargetName(*assets, name).value_or("?"), "measure/measure-test-incr.target")
         << name;
   const auto unknown = resolveTargetName(*assets, "measure-nothing");
