@@ -11,6 +11,7 @@ exofit_test(mannequin
     makehuman_synthetic.cpp
     makehuman_truth_checks.cpp
     ../support/makehuman_test_data.cpp
+    ../support/test_files.cpp
   DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)
 exofit_test(mannequin_slow
   SOURCES

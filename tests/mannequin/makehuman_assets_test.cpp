@@ -7,16 +7,17 @@
 
 #include "makehuman_synthetic.h"
 #include "makehuman_test_data.h"
+#include "test_files.h"
 
 namespace exofit::mannequin {
 namespace {
 
-using test::freshTempDir;
 using test::writeSyntheticAssets;
 
 // Loads the synthetic folder with one file replaced and returns the error code.
 ErrorCode loadErrorWith(const std::string& name, const std::string& file, const std::string& text) {
-  const auto dir = freshTempDir(name);
+  const test::TempDir tmp("exofit_makehuman_" + name);
+  const std::filesystem::path& dir = tmp.path();
   writeSyntheticAssets(dir, {{file, text}});
   const auto assets = loadMakeHumanAssets(dir);
   EXPECT_FALSE(assets) << "expected " << file << " to be refused";
@@ -27,7 +28,8 @@ ErrorCode loadErrorWith(const std::string& name, const std::string& file, const 
 }
 
 TEST(MakeHumanAssets, LoadsTheSyntheticFolder) {
-  const auto dir = freshTempDir("load");
+  const test::TempDir tmp("exofit_makehuman");
+  const std::filesystem::path& dir = tmp.path();
   writeSyntheticAssets(dir);
   const auto assets = loadMakeHumanAssets(dir);
   ASSERT_TRUE(assets) << assets.error().message;
@@ -58,7 +60,8 @@ TEST(MakeHumanAssets, MissingFolderOrFileIsFileNotFound) {
   EXPECT_EQ(none.error().code, ErrorCode::FileNotFound);
   EXPECT_NE(none.error().message.find("3dobjs/"), std::string::npos) << "names the layout";
 
-  const auto dir = freshTempDir("missing");
+  const test::TempDir tmp("exofit_makehuman");
+  const std::filesystem::path& dir = tmp.path();
   writeSyntheticAssets(dir);
   std::filesystem::remove(dir / "rigs/default_weights.mhw");
   const auto noWeights = loadMakeHumanAssets(dir);
@@ -111,7 +114,8 @@ TEST(MakeHumanAssets, CorruptRigIsNamed) {
 }
 
 TEST(MakeHumanAssets, ReadsGzipAndPlainTargets) {
-  const auto dir = freshTempDir("targets");
+  const test::TempDir tmp("exofit_makehuman");
+  const std::filesystem::path& dir = tmp.path();
   writeSyntheticAssets(dir);
   const auto assets = loadMakeHumanAssets(dir);
   ASSERT_TRUE(assets) << assets.error().message;
@@ -128,7 +132,8 @@ TEST(MakeHumanAssets, ReadsGzipAndPlainTargets) {
 }
 
 TEST(MakeHumanAssets, CorruptTargetsAreNamed) {
-  const auto dir = freshTempDir("bad_targets");
+  const test::TempDir tmp("exofit_makehuman");
+  const std::filesystem::path& dir = tmp.path();
   writeSyntheticAssets(dir);
   const auto file = dir / "t.target.gz";
   test::writeGzip(file, "5 0.1 0.2 0.3\n");
@@ -162,7 +167,8 @@ TEST(MakeHumanAssets, CorruptTargetsAreNamed) {
 }
 
 TEST(MakeHumanAssets, ResolvesTargetNames) {
-  const auto dir = freshTempDir("resolve");
+  const test::TempDir tmp("exofit_makehuman");
+  const std::filesystem::path& dir = tmp.path();
   writeSyntheticAssets(dir);
   const auto assets = loadMakeHumanAssets(dir);
   ASSERT_TRUE(assets) << assets.error().message;

@@ -9,6 +9,7 @@
 #include "exofit/mannequin/makehuman_subject.h"
 #include "makehuman_synthetic.h"
 #include "makehuman_test_data.h"
+#include "test_files.h"
 
 namespace exofit::mannequin {
 namespace {
@@ -98,7 +99,8 @@ TEST(MakeHumanMorph, AnomalyCornerIsRefusedUnlessAllowed) {
 }
 
 TEST(MakeHumanMorph, ModifiersPickTheirTargetPair) {
-  const auto dir = test::freshTempDir("modifiers");
+  const test::TempDir tmp("exofit_makehuman");
+  const std::filesystem::path& dir = tmp.path();
   test::writeSyntheticAssets(dir);
   const auto assets = loadMakeHumanAssets(dir);
   ASSERT_TRUE(assets) << assets.error().message;

@@ -10,6 +10,7 @@
 #include "exofit/mannequin/makehuman_morph.h"
 #include "makehuman_synthetic.h"
 #include "makehuman_test_data.h"
+#include "test_files.h"
 
 namespace exofit::mannequin {
 namespace {
@@ -18,7 +19,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 const MakeHumanAssets& syntheticAssets() {
   static const MakeHumanAssets assets = [] {
-    const auto dir = test::freshTempDir("pose");
+    const test::TempDir tmp("exofit_makehuman");
+    const std::filesystem::path& dir = tmp.path();
     test::writeSyntheticAssets(dir);
     auto loaded = loadMakeHumanAssets(dir);
     EXPECT_TRUE(loaded) << loaded.error().message;

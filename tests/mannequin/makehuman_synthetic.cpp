@@ -29,14 +29,6 @@ void writeGzip(const std::filesystem::path& path, const std::string& text) {
   gzclose(f);
 }
 
-std::filesystem::path freshTempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   fmt::format("exofit_makehuman_{}_{}", name, ::getpid());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 void writeSyntheticAssets(const std::filesystem::path& dir,
                           const std::map<std::string, std::string>& replace) {
   const SyntheticArm arm;

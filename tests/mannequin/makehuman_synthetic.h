@@ -47,7 +47,4 @@ void writeSyntheticAssets(const std::filesystem::path& dir,
 // Writes `text` gzip-compressed to `path`.
 void writeGzip(const std::filesystem::path& path, const std::string& text);
 
-// A fresh empty temporary folder named after the running test.
-std::filesystem::path freshTempDir(const std::string& name);
-
 }  // namespace exofit::test
