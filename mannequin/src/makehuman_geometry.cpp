@@ -2,7 +2,6 @@
 #include "makehuman_geometry.h"
 
 #include <Eigen/Geometry>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -10,42 +9,6 @@
 #include <utility>
 
 namespace exofit::mannequin::detail {
-
-std::optional<RayHit> firstRayHit(const Vertices& vertices, const Faces& triangles,
-                                  const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
-  // Möller–Trumbore on raw doubles (it runs over every triangle, also in Debug test builds):
-  // solve origin + s·d = a + β e1 + γ e2.
-  using V3 = std::array<double, 3>;
-  auto sub = [](const double* p, const double* q) {
-    return V3{p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  };
-  auto cross = [](const V3& p, const V3& q) {
-    return V3{p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
-  };
-  auto dot = [](const V3& p, const V3& q) { return p[0] * q[0] + p[1] * q[1] + p[2] * q[2]; };
-  const V3 d{direction.x(), direction.y(), direction.z()};
-  const V3 o{origin.x(), origin.y(), origin.z()};
-  const double* v = vertices.data();
-  std::optional<RayHit> best;
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
-    const double* a = v + 3 * triangles(t, 0);
-    const V3 e1 = sub(v + 3 * triangles(t, 1), a);
-    const V3 e2 = sub(v + 3 * triangles(t, 2), a);
-    const V3 p = cross(d, e2);
-    const double det = dot(e1, p);
-    if (std::abs(det) < 1e-14 * std::sqrt(dot(e1, e1) * dot(e2, e2) * dot(d, d))) continue;
-    const V3 q = sub(o.data(), a);
-    const double beta = dot(q, p) / det;
-    if (beta < 0.0 || beta > 1.0) continue;
-    const V3 r = cross(q, e1);
-    const double gamma = dot(d, r) / det;
-    if (gamma < 0.0 || beta + gamma > 1.0) continue;
-    const double s = dot(e2, r) / det;
-    if (s <= 0.0 || (best && s >= best->distance)) continue;
-    best = RayHit{origin + s * direction, s};
-  }
-  return best;
-}
 
 std::optional<std::vector<Eigen::Vector3d>> sectionLoopAround(const Vertices& vertices,
                                                               const Faces& triangles,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Small mesh measurements for the MakeHuman truth (internal to mannequin): first skin hit of a
-// ray, the cross-section loop around an axis point, perimeters of vertex loops.
+// Small mesh measurements for the MakeHuman truth (internal to mannequin): the cross-section
+// loop around an axis point and the perimeter of a closed polygon. (Ray hits: ray_caster.h.)
 #pragma once
 
 #include <Eigen/Core>
@@ -10,15 +10,6 @@
 #include "exofit/core/mesh.h"
 
 namespace exofit::mannequin::detail {
-
-// The nearest intersection of the ray origin + s·direction (s > 0) with the triangles, and its
-// distance s (direction need not be unit; s is in units of |direction|); nullopt on a miss.
-struct RayHit {
-  Eigen::Vector3d point;
-  double distance = 0.0;
-};
-std::optional<RayHit> firstRayHit(const Vertices& vertices, const Faces& triangles,
-                                  const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
 
 // The closed loop where the plane through `centre` with unit `normal` cuts the triangles that
 // winds around `centre` and is the shortest of those; its points in order. nullopt when no

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "exofit/mannequin/ray_caster.h"
 #include "makehuman_geometry.h"
 
 namespace exofit::mannequin {
@@ -89,9 +90,9 @@ Result<std::vector<WeightedTarget>> subjectTargets(const MakeHumanAssets& assets
   return combineTargets(assets, all);
 }
 
-Result<detail::RayHit> skinHit(const Mesh& body, const Eigen::Vector3d& from,
-                               const Eigen::Vector3d& direction, std::string_view what) {
-  auto hit = detail::firstRayHit(body.vertices, body.faces, from, direction);
+Result<RayHit> skinHit(const RayCaster& body, const Eigen::Vector3d& from,
+                       const Eigen::Vector3d& direction, std::string_view what) {
+  auto hit = body.firstHit(from, direction);
   if (!hit)
     return fail(
         ErrorCode::ProcessingFailed,
@@ -108,10 +109,11 @@ struct SkinMeasures {
 
 Result<SkinMeasures> measureSkin(const Mesh& body, const ArmJoints& j) {
   const Eigen::Vector3d anterior = Eigen::Vector3d::UnitZ();
-  auto scFront = skinHit(body, j.sc, anterior, "SC_skin_anterior");
-  auto scBack = skinHit(body, j.sc, -anterior, "the back plate");
-  auto ghFront = skinHit(body, j.gh, anterior, "P5");
-  auto ghBack = skinHit(body, j.gh, -anterior, "P6");
+  const RayCaster caster(body);
+  auto scFront = skinHit(caster, j.sc, anterior, "SC_skin_anterior");
+  auto scBack = skinHit(caster, j.sc, -anterior, "the back plate");
+  auto ghFront = skinHit(caster, j.gh, anterior, "P5");
+  auto ghBack = skinHit(caster, j.gh, -anterior, "P6");
   for (const auto* h : {&scFront, &scBack, &ghFront, &ghBack})
     if (!*h) return std::unexpected(h->error());
   const Eigen::Vector3d humerus = (j.elbow - j.gh).normalized();
@@ -129,17 +131,17 @@ void fillGeometry(const ArmJoints& j, const SkinMeasures& skin, SubjectTruth& t)
   t.joints = {.scMm = j.sc, .ghMm = j.gh, .elbowMm = j.elbow, .wristMm = j.wrist};
   // P1: the rig SC lies 5–7 cm deep, so the surface reference is the skin point straight
   // anterior of it; A1 (normal to the coronal plane through P1) is the same line for both.
-  t.landmarksMm[LandmarkId::P1] = skin.scFront.point;
+  t.landmarksMm[LandmarkId::P1] = skin.scFront.pointMm;
   t.landmarksMm[LandmarkId::P4] = j.gh;  // only its coronal projection is defined (A2 ∥ y)
   t.landmarksMm[LandmarkId::P4Prime] = j.gh;
-  t.landmarksMm[LandmarkId::P5] = skin.ghFront.point;
-  t.landmarksMm[LandmarkId::P6] = skin.ghBack.point;
+  t.landmarksMm[LandmarkId::P5] = skin.ghFront.pointMm;
+  t.landmarksMm[LandmarkId::P6] = skin.ghBack.pointMm;
   t.landmarksMm[LandmarkId::P8] = j.wrist;
   t.landmarksMm[LandmarkId::P11] = j.elbow;  // A3 ∩ A5
 
   const Eigen::Vector3d humerus = (j.elbow - j.gh).normalized();
   t.axes = AxisSet{
-      .a1 = {skin.scFront.point, anterior},
+      .a1 = {skin.scFront.pointMm, anterior},
       .a2 = {j.gh, anterior},
       .a3 = {j.gh, humerus},
       .a4 = {j.gh, anterior.cross(humerus).normalized()},
@@ -150,7 +152,7 @@ void fillGeometry(const ArmJoints& j, const SkinMeasures& skin, SubjectTruth& t)
   const Eigen::Vector3d scToGh = j.gh - j.sc;
   t.dimensions = SubjectDimensions{
       .d1Mm = (scToGh - scToGh.dot(anterior) * anterior).norm(),
-      .d2Mm = (j.gh - skin.scBack.point).dot(anterior),
+      .d2Mm = (j.gh - skin.scBack.pointMm).dot(anterior),
       .d3Mm = (j.elbow - j.gh).norm(),
       .d4Mm = (j.wrist - j.elbow).norm(),
       .tMm = skin.sectionPerimeterMm / (2.0 * std::numbers::pi),
@@ -161,8 +163,8 @@ void fillGeometry(const ArmJoints& j, const SkinMeasures& skin, SubjectTruth& t)
 void fillPoints(const MakeHumanAssets& assets, Side side, const Vertices& posedMm,
                 const ArmJoints& j, const ArmJoints& other, const SkinMeasures& skin,
                 SubjectTruth& t) {
-  t.pointsMm["SC_skin_anterior"] = skin.scFront.point;
-  t.pointsMm["back_plate"] = skin.scBack.point;
+  t.pointsMm["SC_skin_anterior"] = skin.scFront.pointMm;
+  t.pointsMm["back_plate"] = skin.scBack.pointMm;
   t.pointsMm["clavicle_tail"] = j.clavicleTail;
   t.pointsMm["hand_end"] = j.handEnd;
   t.pointsMm["mid_humerus"] = 0.5 * (j.gh + j.elbow);
@@ -225,7 +227,7 @@ void fillParameters(const MakeHumanAssets& assets, const MakeHumanSubjectOptions
       {"caucasian", m.caucasian},
       {"stature_mm", restBody.sizes().y()},
       {"sc_gh_3d_mm", (j.gh - j.sc).norm()},
-      {"sc_skin_depth_mm", skin.scFront.distance},
+      {"sc_skin_depth_mm", skin.scFront.distanceMm},
       {"upper_arm_loop_perimeter_mm", loopMm},
       {"upper_arm_loop_t_mm", loopMm / (2.0 * std::numbers::pi)},
       {"upper_arm_loop_position", (loopCentre - j.gh).dot(humerus) / humerus.squaredNorm()},

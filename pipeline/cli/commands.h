@@ -7,6 +7,7 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
 void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli

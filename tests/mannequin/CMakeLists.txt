@@ -10,13 +10,24 @@ exofit_test(mannequin
     makehuman_subject_test.cpp
     makehuman_synthetic.cpp
     makehuman_truth_checks.cpp
+    ray_caster_test.cpp
+    scan_simulator_contract_test.cpp
     ../support/makehuman_test_data.cpp
     ../support/test_files.cpp
+    ../support/test_meshes.cpp
   DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)
+
+# Whole simulated scans (seconds each in Release, far longer under the sanitizers), real
+# third-party bodies (skipped without ../shared/data) and the 30 MakeHuman bodies of the
+# accuracy study.
 exofit_test(mannequin_slow
   SOURCES
     makehuman_slow_test.cpp
     makehuman_truth_checks.cpp
+    scan_simulator_test.cpp
+    scan_simulator_makehuman_test.cpp
+    ../support/implicit_bodies.cpp
     ../support/makehuman_test_data.cpp
-  DEPS exofit::mannequin nlohmann_json::nlohmann_json
+    ../support/test_meshes.cpp
+  DEPS exofit::mannequin exofit::io nlohmann_json::nlohmann_json
   LABELS slow)
