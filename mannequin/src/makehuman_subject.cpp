@@ -102,8 +102,8 @@ Result<RayHit> skinHit(const RayCaster& body, const Eigen::Vector3d& from,
 
 // The skin measurements the truth needs (mesh frame, mm).
 struct SkinMeasures {
-  detail::RayHit scFront, scBack;   // from the rig SC along ±anterior: P1, the back plate
-  detail::RayHit ghFront, ghBack;   // from GH along ±anterior (A2): P5, P6
+  RayHit scFront, scBack;           // from the rig SC along ±anterior: P1, the back plate
+  RayHit ghFront, ghBack;           // from GH along ±anterior (A2): P5, P6
   double sectionPerimeterMm = 0.0;  // the mid-humerus section ⊥ A3
 };
 
