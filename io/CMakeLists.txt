@@ -14,6 +14,8 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 exofit_module(io
   SOURCES
     src/assimp_import.cpp
+    src/device_json.cpp
+    src/document_schema.cpp
     src/file_access.cpp
     src/file_hash.cpp
     src/format_checks.cpp
@@ -22,6 +24,8 @@ exofit_module(io
     src/mesh_io.cpp
     src/mesh_writers.cpp
     src/off_format.cpp
+    src/params_json.cpp
+    src/ply_binary_reader.cpp
     src/point_cloud_io.cpp
     src/point_cloud_text.cpp
     src/stl_binary_reader.cpp

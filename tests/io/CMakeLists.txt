@@ -6,9 +6,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 exofit_test(io
   SOURCES
+    device_json_test.cpp
     file_hash_test.cpp
     mesh_io_bad_input_test.cpp
     mesh_io_test.cpp
+    params_json_test.cpp
     point_cloud_io_test.cpp
     truth_json_test.cpp
     ../support/test_files.cpp
