@@ -5,16 +5,20 @@
 # Usage: scripts/make-makehuman-bodies.sh OUT_DIR [COUNT=30] [FIRST_SEED=1]
 # Environment: EXOFIT (default build/bin/exofit), MAKEHUMAN_DIR (default ../shared/data/makehuman-hm08).
 set -euo pipefail
-cd "$(dirname "$0")/.."
 if [[ $# -lt 1 ]]; then
   sed -n '3,6p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
-out=$1
+# Paths given by the caller are relative to where the script was called from; the defaults to
+# the repository root.
+out=$(realpath -m "$1")
+exofit=${EXOFIT:+$(realpath -m "$EXOFIT")}
+assets=${MAKEHUMAN_DIR:+$(realpath -m "$MAKEHUMAN_DIR")}
+cd "$(dirname "$0")/.."
 count=${2:-30}
 first=${3:-1}
-exofit=${EXOFIT:-build/bin/exofit}
-assets=${MAKEHUMAN_DIR:-../shared/data/makehuman-hm08}
+exofit=${exofit:-build/bin/exofit}
+assets=${assets:-../shared/data/makehuman-hm08}
 [[ -x $exofit ]] || { echo "make-makehuman-bodies: $exofit not built (cmake --build build)" >&2; exit 2; }
 [[ -d $assets ]] || { echo "make-makehuman-bodies: no MakeHuman assets at $assets" >&2; exit 3; }
 mkdir -p "$out"

@@ -36,6 +36,26 @@ constexpr std::array<SkinLandmark, 5> kSkinLandmarksLeft{{{"acromion", 8274},
 
 Side otherSide(Side side) { return side == Side::Left ? Side::Right : Side::Left; }
 
+// The vertex lists above are hm08 numbers: a base mesh with another numbering (a proxy, an
+// edited or foreign mesh) would send them past its body or onto the wrong skin.
+Status checkHm08Numbering(const MakeHumanAssets& assets) {
+  std::vector<int> used(kUpperArmLoopLeft.begin(), kUpperArmLoopLeft.end());
+  used.insert(used.end(), kWristLoopLeft.begin(), kWristLoopLeft.end());
+  for (const SkinLandmark& l : kSkinLandmarksLeft) used.push_back(l.leftVertex);
+  const int body = assets.bodyVertexCount;
+  for (const int v : used) {
+    const bool fits = v < body && assets.mirror[static_cast<std::size_t>(v)] < body;
+    if (!fits)
+      return fail(ErrorCode::MalformedFile,
+                  fmt::format("{}: the base mesh's body has {} vertices, but the truth's skin "
+                              "landmarks use hm08's numbering (vertex {} and its mirror must be "
+                              "body vertices; hm08 has 13 380); give a folder with MakeHuman's "
+                              "hm08 base.obj and hm08.mirror",
+                              assets.directory.string(), body, v));
+  }
+  return {};
+}
+
 int sideVertex(const MakeHumanAssets& assets, int leftVertex, Side side) {
   return side == Side::Left ? leftVertex : assets.mirror[leftVertex];
 }
@@ -348,6 +368,7 @@ Result<MakeHumanSubject> buildMakeHumanSubject(const MakeHumanAssets& assets,
   auto report = [&](std::string_view stage, double fraction) {
     if (progress) progress(stage, fraction);
   };
+  if (Status ok = checkHm08Numbering(assets); !ok) return std::unexpected(ok.error());
   MakeHumanSubject s;
   auto targets = subjectTargets(assets, options);
   if (!targets) return std::unexpected(targets.error());

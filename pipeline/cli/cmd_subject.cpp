@@ -153,6 +153,17 @@ Result<MakeHumanSubjectOptions> subjectOptions(const SubjectOptions& o) {
   return s;
 }
 
+// True when `output` would land inside the asset folder `assets` (an input never changes).
+bool insideFolder(const std::filesystem::path& output, const std::filesystem::path& assets) {
+  std::error_code ec;
+  const std::filesystem::path folder = std::filesystem::weakly_canonical(assets, ec);
+  if (ec || !std::filesystem::is_directory(folder, ec)) return false;
+  const std::filesystem::path file = std::filesystem::weakly_canonical(output, ec);
+  if (ec) return false;
+  const std::filesystem::path relative = file.lexically_relative(folder);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
 int listTargets(const MakeHumanAssets& assets, const CommonOptions& common) {
   std::set<std::string> modifiers;
   for (const auto& [name, file] : assets.targets) {
@@ -243,6 +254,12 @@ int runSubject(const SubjectOptions& o) {
   }
   if (!o.listTargets)
     for (const std::string& output : {o.out, o.truth}) {
+      if (insideFolder(output, o.makehumanDir))
+        return reportError({ErrorCode::InvalidArgument,
+                            fmt::format("{}: the output would land inside the MakeHuman asset "
+                                        "folder {}, which is an input; write elsewhere",
+                                        output, o.makehumanDir)},
+                           o.common);
       const std::filesystem::path folder = std::filesystem::path(output).parent_path();
       if (!folder.empty() && !std::filesystem::is_directory(folder))
         return reportError({ErrorCode::OutputWriteFailed,

@@ -8,8 +8,10 @@
 #include <set>
 
 #include "exofit/core/mesh_validation.h"
+#include "makehuman_synthetic.h"
 #include "makehuman_test_data.h"
 #include "makehuman_truth_checks.h"
+#include "test_files.h"
 
 namespace exofit::mannequin {
 namespace {
@@ -251,6 +253,22 @@ TEST(MakeHumanSubject, RandomBodiesBuildAndReachTheirPose) {
     ASSERT_TRUE(s) << s.error().message;
     EXPECT_TRUE(s->warnings.empty()) << s->warnings.front();
     test::expectConsistentTruth(*s, o);
+  }
+}
+
+TEST(MakeHumanSubject, RefusesABaseMeshWithoutHm08Numbering) {
+  // The synthetic folder loads (it has MakeHuman's layout and bone names) but its 32-vertex body
+  // cannot carry hm08's landmark and loop vertices: a clear error, not a read past the mesh.
+  const test::TempDir tmp("exofit_makehuman_numbering");
+  test::writeSyntheticAssets(tmp.path());
+  const auto assets = loadMakeHumanAssets(tmp.path());
+  ASSERT_TRUE(assets) << assets.error().message;
+  for (const Side side : {Side::Left, Side::Right}) {
+    const auto s = buildMakeHumanSubject(*assets, {.side = side});
+    ASSERT_FALSE(s);
+    EXPECT_EQ(s.error().code, ErrorCode::MalformedFile);
+    EXPECT_NE(s.error().message.find("hm08"), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find(tmp.path().string()), std::string::npos) << s.error().message;
   }
 }
 

@@ -3,14 +3,33 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "exofit/core/mesh_validation.h"
 
 namespace exofit::test {
 
 namespace {
+
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Winding number of the closed triangle mesh about `p`: the triangles' solid angles summed
+// (Van Oosterom & Strackee 1983) over 4π; 1 inside an outward-oriented surface, 0 outside.
+double windingNumber(const Mesh& mesh, const Eigen::Vector3d& p) {
+  double solidAngle = 0.0;
+  for (Eigen::Index f = 0; f < mesh.faceCount(); ++f) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0)).transpose() - p;
+    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1)).transpose() - p;
+    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2)).transpose() - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    solidAngle += 2.0 * std::atan2(a.dot(b.cross(c)),
+                                   la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
+  }
+  return solidAngle / (4.0 * std::numbers::pi);
+}
+
 }  // namespace
 
 // The truth is consistent with itself and with the frame conventions of docs/makehuman.md.
@@ -83,6 +102,11 @@ void expectConsistentTruth(const mannequin::MakeHumanSubject& s,
   EXPECT_EQ(report.components, 1);
   EXPECT_TRUE(report.orientationConsistent);
   EXPECT_GT(signedVolume(s.mesh), 3e7);  // mm³: tens of litres, positive = outward faces
+  // Every joint centre lies inside the skin, the posed elbow and wrist included.
+  for (const auto& [name, joint] :
+       {std::pair{"SC", t.joints.scMm}, std::pair{"GH", t.joints.ghMm},
+        std::pair{"elbow", t.joints.elbowMm}, std::pair{"wrist", t.joints.wristMm}})
+    EXPECT_NEAR(windingNumber(s.mesh, joint), 1.0, 1e-6) << name << " is not inside the body";
 }
 
 }  // namespace exofit::test

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
@@ -64,11 +65,35 @@ TEST(CmdSubject, BadUsageIsExitTwoBeforeAnyFileIsRead) {
                                                 (dir / "a.json").string()}))
                 .exitCode,
             kExitProcessing);
+  // Outputs never land inside the asset folder (an input).
+  std::filesystem::create_directories(dir / "mh/3dobjs");
+  const auto inside =
+      runCli(subjectArgs((dir / "mh").string(), {"--out", (dir / "mh/3dobjs/base.obj").string(),
+                                                 "--truth", (dir / "a.json").string(), "--json"}));
+  EXPECT_EQ(inside.exitCode, kExitUsage) << inside.err;
+  EXPECT_NE(inside.err.find("asset folder"), std::string::npos) << inside.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "mh/3dobjs/base.obj"));
   const auto missing = runCli(subjectArgs("/nonexistent", outputs));
   EXPECT_EQ(missing.exitCode, kExitBadInput);
   EXPECT_EQ(nlohmann::json::parse(missing.out)["error"]["code"], "file_not_found");
   EXPECT_NE(missing.err.find("/nonexistent"), std::string::npos) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "a.ply"));
+}
+
+TEST(CmdSubject, CorruptAssetFolderIsExitThreeNamingTheFile) {
+  const test::TempDir dir("exofit_cmd_subject");
+  std::filesystem::create_directories(dir / "mh/3dobjs");
+  std::ofstream(dir / "mh/3dobjs/base.obj") << "v 1 2\n";  // a vertex with two numbers
+  const auto run =
+      runCli(subjectArgs((dir / "mh").string(), {"--out", (dir / "a.ply").string(), "--truth",
+                                                 (dir / "a.json").string(), "--json"}));
+  EXPECT_EQ(run.exitCode, kExitBadInput) << run.err;
+  const auto doc = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(doc.is_discarded()) << run.out;
+  EXPECT_EQ(doc["error"]["code"], "malformed_file");
+  EXPECT_NE(run.err.find("base.obj:1"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.ply"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.json"));
 }
 
 TEST(CmdSubject, WritesTheSampleBodyAndItsTruth) {

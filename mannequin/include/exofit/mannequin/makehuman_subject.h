@@ -64,9 +64,10 @@ Rigid3 makeHumanBodyFromMesh();
 Status validateMakeHumanOptions(const MakeHumanSubjectOptions& options);
 
 // Builds, poses and measures one subject; `progress` hears "morph" (per target), "pose" and
-// "truth". Errors: InvalidArgument (parameters, targets, modifiers, pose), the read errors of
-// the targets (naming the file), ProcessingFailed (a ray or section that misses the skin, e.g.
-// after an extreme morph).
+// "truth". Errors: MalformedFile (a base mesh without hm08's vertex numbering, which the skin
+// landmarks and loops need), InvalidArgument (parameters, targets, modifiers, pose), the read
+// errors of the targets (naming the file), ProcessingFailed (a ray or section that misses the
+// skin, e.g. after an extreme morph).
 Result<MakeHumanSubject> buildMakeHumanSubject(const MakeHumanAssets& assets,
                                                const MakeHumanSubjectOptions& options,
                                                const ProgressCallback& progress = {});
