@@ -7,6 +7,7 @@ exofit_test(mannequin
     makehuman_assets_test.cpp
     makehuman_morph_test.cpp
     makehuman_pose_test.cpp
+    makehuman_sample_checks.cpp
     makehuman_subject_test.cpp
     makehuman_synthetic.cpp
     makehuman_truth_checks.cpp
@@ -18,10 +19,11 @@ exofit_test(mannequin
   DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # Whole simulated scans (seconds each in Release, far longer under the sanitizers), real
-# third-party bodies (skipped without ../shared/data) and the 30 MakeHuman bodies of the
-# accuracy study.
+# third-party bodies (skipped without ../shared/data), the 30 MakeHuman bodies of the accuracy
+# study, every posed sample and SOURCE.md's tables (20–50 s each under ASan).
 exofit_test(mannequin_slow
   SOURCES
+    makehuman_sample_checks.cpp
     makehuman_slow_test.cpp
     makehuman_truth_checks.cpp
     scan_simulator_test.cpp
