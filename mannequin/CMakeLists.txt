@@ -1,13 +1,22 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # mannequin: virtual subjects with ground truth and the scan simulator. CGAL, OpenVDB and TBB stay
-# private to this module, each in few translation units.
+# private to this module, each in few translation units. zlib reads MakeHuman's gzipped targets,
+# nlohmann-json its skeleton and weights.
 find_package(CGAL REQUIRED)
 find_package(OpenVDB REQUIRED)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 exofit_module(mannequin
   SOURCES
+    src/makehuman_assets.cpp
+    src/makehuman_geometry.cpp
+    src/makehuman_morph.cpp
+    src/makehuman_pose.cpp
+    src/makehuman_subject.cpp
+    src/makehuman_text.cpp
     src/ray_caster.cpp
     src/scan_path.cpp
     src/scan_mesh_repair.cpp
@@ -15,4 +24,5 @@ exofit_module(mannequin
     src/scan_simulator.cpp
     src/tsdf_fusion.cpp
   PUBLIC_DEPS exofit::core
-  PRIVATE_DEPS CGAL::CGAL OpenVDB::openvdb TBB::tbb fmt::fmt)
+  PRIVATE_DEPS CGAL::CGAL OpenVDB::openvdb TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
+               ZLIB::ZLIB)

@@ -25,6 +25,7 @@ add_executable(exofit
   cli/part_output.cpp
   cli/ssm_output.cpp
   cli/cmd_simulate_scan.cpp
+  cli/cmd_subject.cpp
   cli/cmd_fk.cpp
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp

@@ -10,6 +10,7 @@ void addInspectCommand(CLI::App& app, CommandRunner& runner);
 void addCheckCommand(CLI::App& app, CommandRunner& runner);
 void addCadgenCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
+void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 void addParamsCommand(CLI::App& app, CommandRunner& runner);
 void addFkCommand(CLI::App& app, CommandRunner& runner);
 void addSsmCommand(CLI::App& app, CommandRunner& runner);

@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
-       {&cli::addInspectCommand, &cli::addSimulateScanCommand, &cli::addParamsCommand,
-        &cli::addFkCommand, &cli::addSsmCommand, &cli::addCheckCommand, &cli::addCadgenCommand})
+       {&cli::addInspectCommand, &cli::addSimulateScanCommand, &cli::addSubjectCommand,
+        &cli::addParamsCommand, &cli::addFkCommand, &cli::addSsmCommand, &cli::addCheckCommand,
+        &cli::addCadgenCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
