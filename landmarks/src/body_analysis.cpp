@@ -1,0 +1,716 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Body frame and segmentation (spec §1). The scan arrives in any orientation, so the frame is
+// found from shape alone:
+//   1. vertical: the trunk is a tube, so its surface normals avoid the tube's axis: the axis is
+//      the direction of least normal variance (smallest eigenvector of Σ a·n·nᵀ);
+//   2. lateral: the normal of the mid-sagittal plane, the best mirror symmetry of the surface
+//      about a vertical plane (trimmed nearest-neighbour residual, refined by reflective ICP);
+//   3. horizontal sections give the trunk (the region the mid-sagittal plane crosses); what is
+//      left splits into limbs, each reduced to a centre line from its root at the trunk;
+//   4. signs: the posed humerus points down from the shoulder (abduction < 90°) and the 90°-bent
+//      forearm points forward ([PM18] §3 scan posture), so the limb in the scan posture fixes
+//      superior and anterior; right = anterior × superior, and the side is where that limb is.
+#include "body_analysis.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <queue>
+
+#include "image_analysis.h"
+#include "mesh_queries.h"
+
+namespace exofit::landmarks::detail {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
+
+// Smallest-eigenvalue eigenvector of the area-weighted normal covariance, and λ0/λ1.
+std::pair<Eigen::Vector3d, double> tubeAxis(const SurfaceSample& s, const std::vector<char>* use) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (use && !(*use)[static_cast<std::size_t>(i)]) continue;
+    const Eigen::Vector3d n = s.normals.row(i);
+    m += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  const Eigen::Vector3d ev = eig.eigenvalues();
+  return {eig.eigenvectors().col(0), ev(0) / std::max(ev(1), 1e-12)};
+}
+
+// Trimmed mean distance between the reflected subset and the sample (mm).
+double mirrorResidual(const SurfaceSample& s, const PointIndex& index,
+                      const std::vector<int>& subset, const Eigen::Vector3d& n, double d,
+                      double trim) {
+  std::vector<double> dist;
+  dist.reserve(subset.size());
+  for (int i : subset) {
+    const Eigen::Vector3d p = s.points.row(i);
+    const Eigen::Vector3d q = p - 2.0 * (n.dot(p) - d) * n;
+    dist.push_back(std::sqrt(index.nearest(q).second));
+  }
+  const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(trim * dist.size()));
+  std::nth_element(dist.begin(), dist.begin() + static_cast<long>(keep) - 1, dist.end());
+  return std::accumulate(dist.begin(), dist.begin() + static_cast<long>(keep), 0.0) / keep;
+}
+
+// Reflective ICP: pairs p ↔ nearest(reflect(p)); the plane that maps the best half of the pairs
+// onto each other ([Mitra, Guibas, Pauly 2006] style refinement of a symmetry candidate).
+void refineMirror(const SurfaceSample& s, const PointIndex& index, const std::vector<int>& subset,
+                  Eigen::Vector3d& n, double& d, const Eigen::Vector3d* keepPerpendicularTo) {
+  // The partner of p is the surface point nearest to p's mirror image: the nearest sample moved
+  // along its normal onto the image (point-to-plane, so the estimate is not held back by the
+  // sample spacing).
+  const auto partnerPoint = [&](const Eigen::Vector3d& p, int j) -> Eigen::Vector3d {
+    const Eigen::Vector3d q = s.points.row(j);
+    if (s.normals.rows() != s.points.rows()) return q;
+    const Eigen::Vector3d nq = s.normals.row(j);
+    const Eigen::Vector3d image = p - 2.0 * (n.dot(p) - d) * n;
+    return image - (image - q).dot(nq) * nq;
+  };
+  for (int iter = 0; iter < 30; ++iter) {
+    std::vector<std::pair<double, int>> pairs;
+    std::vector<int> partner;
+    for (int i : subset) {
+      const Eigen::Vector3d p = s.points.row(i);
+      const Eigen::Vector3d q = p - 2.0 * (n.dot(p) - d) * n;
+      const auto [j, d2] = index.nearest(q);
+      pairs.emplace_back(d2, static_cast<int>(partner.size()));
+      partner.push_back(j);
+    }
+    std::vector<std::pair<double, int>> sorted = pairs;
+    const std::size_t keep = sorted.size() / 2;
+    if (keep < 10) return;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(keep), sorted.end());
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < keep; ++k) {
+      const int slot = sorted[k].second;
+      const Eigen::Vector3d p = s.points.row(subset[static_cast<std::size_t>(slot)]);
+      const Eigen::Vector3d q = partnerPoint(p, partner[static_cast<std::size_t>(slot)]);
+      const Eigen::Vector3d diff = p - q;
+      if (diff.norm() < 20.0) continue;  // pairs near the plane say little about its normal
+      m += diff * diff.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+    Eigen::Vector3d nn = eig.eigenvectors().col(2);
+    if (keepPerpendicularTo)
+      nn = (nn - nn.dot(*keepPerpendicularTo) * *keepPerpendicularTo).normalized();
+    if (nn.dot(n) < 0) nn = -nn;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < keep; ++k) {
+      const int slot = sorted[k].second;
+      const Eigen::Vector3d p = s.points.row(subset[static_cast<std::size_t>(slot)]);
+      const Eigen::Vector3d q = partnerPoint(p, partner[static_cast<std::size_t>(slot)]);
+      sum += nn.dot(0.5 * (p + q));
+    }
+    const double nd = sum / keep;
+    const bool converged =
+        std::acos(std::clamp(nn.dot(n), -1.0, 1.0)) < 1e-4 && std::abs(nd - d) < 0.01;
+    n = nn;
+    d = nd;
+    if (converged) return;
+  }
+}
+
+struct MirrorPlane {
+  Eigen::Vector3d normal;
+  double offset = 0.0;
+  double residualMm = 0.0;
+};
+
+// Best mirror plane containing the direction `vertical` (searched over its normal's angle and
+// offset, then refined).
+MirrorPlane findMidSagittal(const SurfaceSample& s, const PointIndex& index,
+                            const Eigen::Vector3d& vertical) {
+  Eigen::Vector3d e1 = vertical.unitOrthogonal();
+  Eigen::Vector3d e2 = vertical.cross(e1);
+  // Major horizontal spread: the candidates near it get a mild preference (the body is wider
+  // than deep), which only matters when front and back mirror each other almost as well.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const Eigen::Vector3d p = s.points.row(i);
+    const Eigen::Vector2d q(e1.dot(p), e2.dot(p));
+    mean += s.area[static_cast<std::size_t>(i)] * q;
+    total += s.area[static_cast<std::size_t>(i)];
+  }
+  mean /= total;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const Eigen::Vector3d p = s.points.row(i);
+    const Eigen::Vector2d q = Eigen::Vector2d(e1.dot(p), e2.dot(p)) - mean;
+    cov += s.area[static_cast<std::size_t>(i)] * q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig2(cov);
+  const Eigen::Vector2d major = eig2.eigenvectors().col(1);
+  const Eigen::Vector3d majorDir = (major.x() * e1 + major.y() * e2).normalized();
+
+  std::vector<int> coarse, fine;
+  const int step = std::max<int>(1, static_cast<int>(s.size() / 900));
+  for (int i = 0; i < s.size(); i += step) coarse.push_back(i);
+  const int stepFine = std::max<int>(1, static_cast<int>(s.size() / 4000));
+  for (int i = 0; i < s.size(); i += stepFine) fine.push_back(i);
+
+  struct Candidate {
+    double score;
+    Eigen::Vector3d n;
+    double d;
+  };
+  std::vector<Candidate> candidates;
+  for (int a = 0; a < 60; ++a) {
+    const double theta = a * std::numbers::pi / 60.0;
+    const Eigen::Vector3d n = std::cos(theta) * e1 + std::sin(theta) * e2;
+    std::vector<double> proj;
+    for (int i : coarse) proj.push_back(n.dot(Eigen::Vector3d(s.points.row(i))));
+    std::nth_element(proj.begin(), proj.begin() + static_cast<long>(proj.size() / 2), proj.end());
+    const double median = proj[proj.size() / 2];
+    for (int k = -3; k <= 3; ++k) {
+      const double d = median + 20.0 * k;
+      const double r = mirrorResidual(s, index, coarse, n, d, 0.5);
+      const double bias = 1.0 + 0.3 * std::abs(n.dot(majorDir.cross(vertical).normalized()));
+      candidates.push_back({r * bias, n, d});
+    }
+  }
+  std::ranges::sort(candidates, {}, &Candidate::score);
+  MirrorPlane best{Eigen::Vector3d::UnitX(), 0.0, std::numeric_limits<double>::infinity()};
+  double bestScore = std::numeric_limits<double>::infinity();
+  int tried = 0;
+  for (const Candidate& c : candidates) {
+    // Refine the few best candidates that are not near-duplicates of one already refined.
+    if (tried >= 4) break;
+    ++tried;
+    Eigen::Vector3d n = c.n;
+    double d = c.d;
+    refineMirror(s, index, fine, n, d, &vertical);
+    // Free refinement: the vertical estimate leans a little toward the posed arm; the mirror
+    // plane does not.
+    refineMirror(s, index, fine, n, d, nullptr);
+    const double r = mirrorResidual(s, index, fine, n, d, 0.5);
+    const double score = r * (1.0 + 0.3 * std::abs(n.dot(majorDir.cross(vertical).normalized())));
+    if (score < bestScore) {
+      bestScore = score;
+      best = {n, d, r};
+    }
+  }
+  return best;
+}
+
+// Point-to-convex-polygon distance (negative inside), mm.
+double hullDistance(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p) {
+  if (hull.size() < 3) return std::numeric_limits<double>::infinity();
+  double outside = 0.0, inside = std::numeric_limits<double>::infinity();
+  bool isInside = true;
+  // Orientation-independent: signed area decides which side is inside.
+  double area = 0.0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    area += a.x() * b.y() - a.y() * b.x();
+  }
+  const double orient = area > 0 ? 1.0 : -1.0;
+  double minEdge = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    const Eigen::Vector2d e = b - a;
+    const double cross = orient * (e.x() * (p - a).y() - e.y() * (p - a).x());
+    if (cross < 0) isInside = false;
+    const double t = std::clamp((p - a).dot(e) / std::max(e.squaredNorm(), 1e-12), 0.0, 1.0);
+    minEdge = std::min(minEdge, (a + t * e - p).norm());
+  }
+  if (isInside) {
+    inside = -minEdge;
+    return inside;
+  }
+  outside = minEdge;
+  return outside;
+}
+
+struct TrunkSlice {
+  bool present = false;
+  std::vector<Eigen::Vector2d> hull;  // (x, y) of the working frame T
+  double areaMm2 = 0.0;
+  double widthMm = 0.0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+
+struct Candidate {
+  ArmSkeleton skeleton;
+  double score = 0.0;
+  int upSign = 1, anteriorSign = 1;  // proposals in T
+  double abductionRad = 0.0;
+  std::string reason;  // why the score is low
+};
+
+// Two straight lines through the centre line with a break (the elbow) that fits best.
+void fitTwoLines(ArmSkeleton& a) {
+  const int n = static_cast<int>(a.centreline.size());
+  const auto fit = [&](int from, int to, Eigen::Vector3d& point, Eigen::Vector3d& dir) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i = from; i <= to; ++i) mean += a.centreline[static_cast<std::size_t>(i)];
+    mean /= (to - from + 1);
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    for (int i = from; i <= to; ++i) {
+      const Eigen::Vector3d d = a.centreline[static_cast<std::size_t>(i)] - mean;
+      c += d * d.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
+    point = mean;
+    dir = eig.eigenvectors().col(2);
+    if (dir.dot(a.centreline[static_cast<std::size_t>(to)] -
+                a.centreline[static_cast<std::size_t>(from)]) < 0)
+      dir = -dir;
+    return eig.eigenvalues()(0) + eig.eigenvalues()(1);
+  };
+  double best = std::numeric_limits<double>::infinity();
+  int bestK = -1;
+  for (int k = 4; k <= n - 5; ++k) {
+    Eigen::Vector3d p1, d1, p2, d2;
+    const double cost = fit(1, k - 1, p1, d1) + fit(k + 2, n - 2, p2, d2);
+    if (cost < best) {
+      best = cost;
+      bestK = k;
+    }
+  }
+  if (bestK < 0) {
+    fit(0, n - 1, a.upperPoint, a.upperDir);
+    a.forePoint = a.upperPoint;
+    a.foreDir = a.upperDir;
+    a.elbow = a.centreline.back();
+    a.upperLengthMm = a.lengthMm;
+    a.flexionRad = 0.0;
+    return;
+  }
+  fit(1, bestK - 1, a.upperPoint, a.upperDir);
+  fit(bestK + 2, n - 2, a.forePoint, a.foreDir);
+  // Closest points of the two lines.
+  const Eigen::Vector3d w = a.upperPoint - a.forePoint;
+  const double b = a.upperDir.dot(a.foreDir), d = a.upperDir.dot(w), e = a.foreDir.dot(w);
+  const double den = 1.0 - b * b;
+  if (den > 1e-6) {
+    const double s = (b * e - d) / den, t = (e - b * d) / den;
+    a.elbow = 0.5 * (a.upperPoint + s * a.upperDir + a.forePoint + t * a.foreDir);
+  } else {
+    a.elbow = a.centreline[static_cast<std::size_t>(bestK)];
+  }
+  a.upperLengthMm = a.centrelineArc[static_cast<std::size_t>(bestK)];
+  a.flexionRad = std::acos(std::clamp(a.upperDir.dot(a.foreDir), -1.0, 1.0));
+}
+
+// Geodesic centre line of a limb from its junction with the trunk.
+ArmSkeleton skeletonOf(const SurfaceSample& s, const Vertices& pts, const std::vector<int>& members,
+                       const std::vector<char>& isJunction, double radius) {
+  ArmSkeleton a;
+  a.samples = members;
+  Vertices local(static_cast<Eigen::Index>(members.size()), 3);
+  for (std::size_t k = 0; k < members.size(); ++k)
+    local.row(static_cast<Eigen::Index>(k)) = pts.row(members[k]);
+  PointIndex index(local);
+  std::vector<double> dist(members.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  Eigen::Vector3d root = Eigen::Vector3d::Zero();
+  int roots = 0;
+  for (std::size_t k = 0; k < members.size(); ++k)
+    if (isJunction[static_cast<std::size_t>(members[k])]) {
+      dist[k] = 0.0;
+      queue.emplace(0.0, static_cast<int>(k));
+      root += local.row(static_cast<Eigen::Index>(k)).transpose();
+      ++roots;
+    }
+  a.root = roots > 0 ? Eigen::Vector3d(root / roots) : Eigen::Vector3d::Zero();
+  while (!queue.empty()) {
+    const auto [dk, k] = queue.top();
+    queue.pop();
+    if (dk > dist[static_cast<std::size_t>(k)]) continue;
+    const Eigen::Vector3d p = local.row(k);
+    for (int j : index.within(p, radius)) {
+      const double nd = dk + (Eigen::Vector3d(local.row(j)) - p).norm();
+      if (nd < dist[static_cast<std::size_t>(j)]) {
+        dist[static_cast<std::size_t>(j)] = nd;
+        queue.emplace(nd, j);
+      }
+    }
+  }
+  constexpr double bin = 10.0;
+  std::vector<Eigen::Vector3d> sum;
+  std::vector<double> weight;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (!std::isfinite(dist[k])) continue;
+    const std::size_t b = static_cast<std::size_t>(dist[k] / bin);
+    if (b >= sum.size()) {
+      sum.resize(b + 1, Eigen::Vector3d::Zero());
+      weight.resize(b + 1, 0.0);
+    }
+    const double w = s.area[static_cast<std::size_t>(members[k])];
+    sum[b] += w * local.row(static_cast<Eigen::Index>(k)).transpose();
+    weight[b] += w;
+    a.areaMm2 += w;
+  }
+  for (std::size_t b = 0; b < sum.size(); ++b) {
+    if (weight[b] < 4.0 * s.spacingMm * s.spacingMm) continue;
+    a.centreline.push_back(sum[b] / weight[b]);
+    a.centrelineArc.push_back((b + 0.5) * bin);
+  }
+  a.lengthMm = a.centrelineArc.empty() ? 0.0 : a.centrelineArc.back();
+  if (a.centreline.size() >= 10) fitTwoLines(a);
+  return a;
+}
+
+double band(double v, double lo, double hi, double soft) {
+  if (v < lo) return clamp01(1.0 - (lo - v) / soft);
+  if (v > hi) return clamp01(1.0 - (v - hi) / soft);
+  return 1.0;
+}
+
+// How well a limb fits the scan posture ([PM18] §3: 30–40° abduction, ~90° elbow flexion, the
+// forearm forward), and the up/anterior signs it implies (in T, where z is the vertical axis and
+// y the antero-posterior axis, both of unknown sign).
+Candidate judge(ArmSkeleton skeleton, std::optional<Eigen::Vector3d> knownUp,
+                std::optional<Eigen::Vector3d> knownAnterior) {
+  Candidate c;
+  c.skeleton = std::move(skeleton);
+  const ArmSkeleton& a = c.skeleton;
+  if (a.centreline.size() < 10) {
+    c.reason = "too short for an arm";
+    return c;
+  }
+  const Eigen::Vector3d z = knownUp.value_or(Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d y = knownAnterior.value_or(Eigen::Vector3d::UnitY());
+  c.upSign = knownUp ? 1 : (a.upperDir.dot(z) < 0 ? 1 : -1);
+  c.anteriorSign = knownAnterior ? 1 : (a.foreDir.dot(y) > 0 ? 1 : -1);
+  const double downCos = -c.upSign * a.upperDir.dot(z);
+  c.abductionRad = std::acos(std::clamp(downCos, -1.0, 1.0));
+  const double flexDeg = a.flexionRad / kDeg, abdDeg = c.abductionRad / kDeg;
+  const double sFlex = band(flexDeg, 60.0, 120.0, 30.0);
+  const double sAbd = band(abdDeg, 15.0, 75.0, 10.0);
+  const double sUpper = band(a.upperLengthMm, 150.0, 450.0, 60.0);
+  const double sFore = band(a.lengthMm - a.upperLengthMm, 120.0, 650.0, 60.0);
+  const double forward = c.anteriorSign * a.foreDir.dot(y);
+  const double sForward = band(forward, 0.5, 1.0, 0.4);
+  c.score = sFlex * sAbd * sUpper * sFore * sForward;
+  c.reason = fmt::format(
+      "elbow flexion {:.0f}°, abduction {:.0f}°, upper arm {:.0f} mm, forearm+hand {:.0f} mm, "
+      "forearm forward component {:.2f}",
+      flexDeg, abdDeg, a.upperLengthMm, a.lengthMm - a.upperLengthMm, forward);
+  return c;
+}
+
+Eigen::Vector3d row3(const Vertices& v, Eigen::Index i) { return v.row(i).transpose(); }
+
+}  // namespace
+
+Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& options) {
+  BodyAnalysis out;
+  if (scan.faceCount() < 100)
+    return fail(
+        ErrorCode::NotABody,
+        fmt::format("the scan has {} triangles; a body scan has thousands", scan.faceCount()));
+  const Eigen::AlignedBox3d box = boundingBox(scan.vertices);
+  if (box.sizes().maxCoeff() < 250.0)
+    return fail(ErrorCode::NotABody,
+                fmt::format("the scan is {:.0f} mm across at most; a torso with an arm is at least "
+                            "~400 mm (wrong --units?)",
+                            box.sizes().maxCoeff()));
+  out.sample = sampleSurface(scan, options.sampleSpacingMm);
+  const SurfaceSample& s = out.sample;
+  if (s.size() < 500)
+    return fail(ErrorCode::NotABody, "the scan has too little surface to be a body");
+  PointIndex index(s.points);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    centroid += s.area[static_cast<std::size_t>(i)] * row3(s.points, i);
+    total += s.area[static_cast<std::size_t>(i)];
+  }
+  centroid /= total;
+
+  // Steps 1–2: unsigned axes of T (x lateral, y antero-posterior, z vertical).
+  Eigen::Vector3d tx, ty, tz;
+  double eigenRatio = 0.0;
+  MirrorPlane plane;
+  const bool given = options.givenFrame.has_value();
+  if (given) {
+    const Eigen::Matrix3d r = options.givenFrame->bodyFromScan.linear();
+    tx = r.row(0).transpose();
+    ty = r.row(1).transpose();
+    tz = r.row(2).transpose();
+    std::vector<int> all;
+    for (int i = 0; i < s.size(); i += std::max<int>(1, static_cast<int>(s.size() / 4000)))
+      all.push_back(i);
+    const Eigen::Vector3d originScan = options.givenFrame->bodyFromScan.inverse().translation();
+    plane = {tx, tx.dot(originScan), mirrorResidual(s, index, all, tx, tx.dot(originScan), 0.5)};
+  } else {
+    auto [axis, ratio] = tubeAxis(s, nullptr);
+    eigenRatio = ratio;
+    plane = findMidSagittal(s, index, axis);
+    tx = plane.normal;
+    tz = (axis - axis.dot(tx) * tx).normalized();
+    ty = tz.cross(tx);
+  }
+  out.symmetryResidualMm = plane.residualMm;
+  const Eigen::Vector3d originScan = centroid - (tx.dot(centroid) - plane.offset) * tx;
+  Eigen::Matrix3d tFromScan;
+  tFromScan.row(0) = tx.transpose();
+  tFromScan.row(1) = ty.transpose();
+  tFromScan.row(2) = tz.transpose();
+  Vertices pts = (s.points.rowwise() - originScan.transpose()) * tFromScan.transpose();
+  Mesh meshT;
+  meshT.vertices = (scan.vertices.rowwise() - originScan.transpose()) * tFromScan.transpose();
+  meshT.faces = scan.faces;
+
+  // Step 3: trunk sections.
+  constexpr double kSliceMm = 10.0;
+  const double zMin = pts.col(2).minCoeff(), zMax = pts.col(2).maxCoeff();
+  const int slices = static_cast<int>((zMax - zMin) / kSliceMm) + 1;
+  std::vector<TrunkSlice> trunk(static_cast<std::size_t>(slices));
+  MeshSlicer slicer(meshT, Eigen::Vector3d::UnitZ(), kSliceMm);
+  for (int k = 0; k < slices; ++k) {
+    const double z = zMin + (k + 0.5) * kSliceMm;
+    std::vector<Segment2> segs;
+    for (const Segment3& sg : slicer.slice(z)) segs.push_back({sg[0].head<2>(), sg[1].head<2>()});
+    const SectionBlobs blobs = sectionBlobs(segs, 2.0, 14.0);
+    int best = -1;
+    for (int b = 0; b < static_cast<int>(blobs.blobs.size()); ++b) {
+      const Blob& bl = blobs.blobs[static_cast<std::size_t>(b)];
+      if (bl.box.min().x() > 20.0 || bl.box.max().x() < -20.0) continue;
+      if (bl.areaMm2 < 3000.0) continue;
+      if (best < 0 || bl.areaMm2 > blobs.blobs[static_cast<std::size_t>(best)].areaMm2) best = b;
+    }
+    if (best < 0) continue;
+    TrunkSlice& t = trunk[static_cast<std::size_t>(k)];
+    const Blob& bl = blobs.blobs[static_cast<std::size_t>(best)];
+    t.present = true;
+    t.hull = bl.hullMm;
+    t.areaMm2 = bl.areaMm2;
+    t.widthMm = bl.box.sizes().x();
+    t.centroid = bl.centroidMm;
+  }
+  // The trunk is the longest run of present sections through the biggest one.
+  int biggest = -1;
+  for (int k = 0; k < slices; ++k)
+    if (trunk[static_cast<std::size_t>(k)].present &&
+        (biggest < 0 || trunk[static_cast<std::size_t>(k)].areaMm2 >
+                            trunk[static_cast<std::size_t>(biggest)].areaMm2))
+      biggest = k;
+  if (biggest < 0)
+    return fail(ErrorCode::NotABody,
+                "no horizontal section looks like a trunk (nothing crosses the "
+                "mid-sagittal plane with the area of a torso)");
+  int lo = biggest, hi = biggest;
+  while (lo > 0 && trunk[static_cast<std::size_t>(lo - 1)].present) --lo;
+  while (hi < slices - 1 && trunk[static_cast<std::size_t>(hi + 1)].present) ++hi;
+  for (int k = 0; k < slices; ++k)
+    if (k < lo || k > hi) trunk[static_cast<std::size_t>(k)].present = false;
+  if ((hi - lo + 1) * kSliceMm < 200.0)
+    return fail(ErrorCode::NotABody,
+                fmt::format("the trunk found is only {:.0f} mm tall; a torso is at least ~300 mm",
+                            (hi - lo + 1) * kSliceMm));
+
+  out.part.assign(static_cast<std::size_t>(s.size()), Part::OtherLimb);
+  std::vector<int> trunkIdx, restIdx;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const int k = std::clamp(static_cast<int>((pts(i, 2) - zMin) / kSliceMm), 0, slices - 1);
+    bool inTrunk = false;
+    for (int kk : {k}) {
+      const TrunkSlice& t = trunk[static_cast<std::size_t>(kk)];
+      if (t.present && hullDistance(t.hull, pts.row(i).head<2>().transpose()) <= 8.0)
+        inTrunk = true;
+    }
+    if (inTrunk) {
+      out.part[static_cast<std::size_t>(i)] = Part::Trunk;
+      trunkIdx.push_back(static_cast<int>(i));
+    } else {
+      restIdx.push_back(static_cast<int>(i));
+    }
+  }
+
+  // Limbs: connected components of the non-trunk samples.
+  const double link = 2.6 * options.sampleSpacingMm;
+  Vertices restPts(static_cast<Eigen::Index>(restIdx.size()), 3),
+      trunkPts(static_cast<Eigen::Index>(trunkIdx.size()), 3);
+  for (std::size_t k = 0; k < restIdx.size(); ++k)
+    restPts.row(static_cast<Eigen::Index>(k)) = pts.row(restIdx[k]);
+  for (std::size_t k = 0; k < trunkIdx.size(); ++k)
+    trunkPts.row(static_cast<Eigen::Index>(k)) = pts.row(trunkIdx[k]);
+  PointIndex restIndex(restPts), trunkIndex(trunkPts);
+  std::vector<int> parent(restIdx.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto findRoot = [&](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {
+      parent[static_cast<std::size_t>(v)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+      v = parent[static_cast<std::size_t>(v)];
+    }
+    return v;
+  };
+  std::vector<char> isJunction(static_cast<std::size_t>(s.size()), 0);
+  for (std::size_t k = 0; k < restIdx.size(); ++k) {
+    const Eigen::Vector3d p = restPts.row(static_cast<Eigen::Index>(k));
+    for (int j : restIndex.within(p, link)) {
+      const int a = findRoot(static_cast<int>(k)), b = findRoot(j);
+      if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+    const auto [tj, d2] = trunkIndex.nearest(p);
+    if (tj >= 0 && d2 <= link * link) isJunction[static_cast<std::size_t>(restIdx[k])] = 1;
+  }
+  std::map<int, std::vector<int>> components;
+  for (std::size_t k = 0; k < restIdx.size(); ++k)
+    components[findRoot(static_cast<int>(k))].push_back(restIdx[k]);
+
+  std::optional<Eigen::Vector3d> knownUp, knownAnterior;
+  if (given) {
+    knownUp = Eigen::Vector3d::UnitZ();
+    knownAnterior = Eigen::Vector3d::UnitY();
+  }
+  std::vector<Candidate> candidates;
+  for (const auto& [rootId, members] : components) {
+    double area = 0.0;
+    int junctions = 0;
+    for (int i : members) {
+      area += s.area[static_cast<std::size_t>(i)];
+      junctions += isJunction[static_cast<std::size_t>(i)];
+    }
+    if (area < 15000.0 || junctions < 3) continue;
+    candidates.push_back(
+        judge(skeletonOf(s, pts, members, isJunction, link), knownUp, knownAnterior));
+  }
+  // Which end of the trunk is narrow like a neck (either end; the sign is decided below).
+  const auto neckAt = [&](int dir) {
+    double maxWidth = 0.0;
+    for (int k = lo; k <= hi; ++k)
+      maxWidth = std::max(maxWidth, trunk[static_cast<std::size_t>(k)].widthMm);
+    const int end = dir > 0 ? hi : lo;
+    return trunk[static_cast<std::size_t>(end)].widthMm < 0.55 * maxWidth;
+  };
+  if (candidates.empty()) {
+    if (neckAt(1) || neckAt(-1))
+      return fail(
+          ErrorCode::LandmarkNotFound,
+          "P2: no axillary fold: no arm stands free of the trunk below the armpit on either "
+          "side (is the arm down? the scan posture needs 30–40° abduction)");
+    return fail(ErrorCode::NotABody,
+                "the shape has a trunk-like core but no limbs and no neck: it is not a human body");
+  }
+
+  // Step 4: choose the limb in the scan posture.
+  const auto sideOf = [&](const Candidate& c) {
+    const Eigen::Vector3d up = c.upSign * (knownUp.value_or(Eigen::Vector3d::UnitZ()));
+    const Eigen::Vector3d ant = c.anteriorSign * (knownAnterior.value_or(Eigen::Vector3d::UnitY()));
+    const Eigen::Vector3d right = ant.cross(up);
+    return c.skeleton.root.dot(right) > 0 ? Side::Right : Side::Left;
+  };
+  const Candidate* best = nullptr;
+  for (const Candidate& c : candidates)
+    if (!best || c.score > best->score) best = &c;
+  if (options.side != SideRequest::Auto) {
+    const Side want = options.side == SideRequest::Left ? Side::Left : Side::Right;
+    const Candidate* onSide = nullptr;
+    for (const Candidate& c : candidates)
+      if (sideOf(c) == want && (!onSide || c.score > onSide->score)) onSide = &c;
+    if (!onSide || onSide->score < 0.15) {
+      if (best && best->score >= 0.15 && sideOf(*best) != want)
+        return fail(
+            ErrorCode::SideMismatch,
+            fmt::format("--side {} was given, but the arm in the scan posture is the {} arm "
+                        "({}); use --side {} or auto",
+                        sideName(want), sideName(sideOf(*best)), best->reason,
+                        sideName(sideOf(*best))));
+      return fail(ErrorCode::LandmarkNotFound,
+                  fmt::format("P2: no {} arm in the scan posture (30–40° abduction, ~90° elbow "
+                              "flexion, forearm forward){}",
+                              sideName(want), onSide ? ": " + onSide->reason : ""));
+    }
+    best = onSide;
+  }
+  if (best->score < 0.15)
+    return fail(ErrorCode::LandmarkNotFound,
+                fmt::format("P2: no arm in the scan posture (30–40° abduction, ~90° elbow flexion, "
+                            "forearm forward); the best limb has {}",
+                            best->reason));
+
+  // Frame in scan coordinates. Without a given frame the vertical is re-estimated from the
+  // trunk alone (the arms lean it), kept in the mid-sagittal plane.
+  Eigen::Vector3d zT = Eigen::Vector3d::UnitZ(), xT = Eigen::Vector3d::UnitX();
+  if (!given) {
+    // Mirror plane of the trunk alone (the two arms are posed differently).
+    std::vector<int> trunkSubset;
+    for (std::size_t k = 0; k < trunkIdx.size();
+         k += std::max<std::size_t>(1, trunkIdx.size() / 4000))
+      trunkSubset.push_back(static_cast<int>(k));
+    PointIndex trunkOnly(trunkPts);
+    SurfaceSample trunkSample;
+    trunkSample.points = trunkPts;
+    trunkSample.normals.resize(trunkPts.rows(), 3);
+    for (std::size_t k = 0; k < trunkIdx.size(); ++k)
+      trunkSample.normals.row(static_cast<Eigen::Index>(k)) =
+          (tFromScan * row3(s.normals, trunkIdx[k])).transpose();
+    double d = 0.0;
+    refineMirror(trunkSample, trunkOnly, trunkSubset, xT, d, nullptr);
+    if (xT.x() < 0) xT = -xT;
+    const Eigen::Vector3d e1 = xT.cross(Eigen::Vector3d::UnitZ()).normalized();
+    const Eigen::Vector3d e2 = xT.cross(e1).normalized();
+    Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
+    for (int i : trunkIdx) {
+      const Eigen::Vector3d n = tFromScan * row3(s.normals, i);
+      const Eigen::Vector2d q(n.dot(e1), n.dot(e2));
+      m += s.area[static_cast<std::size_t>(i)] * q * q.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(m);
+    const Eigen::Vector2d v = eig.eigenvectors().col(0);
+    zT = (v.x() * e1 + v.y() * e2).normalized();
+    if (zT.z() < 0) zT = -zT;
+  }
+  const Eigen::Vector3d upT = best->upSign * zT;
+  const Eigen::Vector3d antT = best->anteriorSign * zT.cross(xT).normalized();
+  const Eigen::Matrix3d scanFromT = tFromScan.transpose();
+  out.up = scanFromT * upT;
+  out.anterior = scanFromT * antT;
+  out.right = out.anterior.cross(out.up);
+  out.side = sideOf(*best);
+  out.originMm = originScan;
+  out.arm = best->skeleton;
+  const auto toScan = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return scanFromT * p + originScan;
+  };
+  out.arm.root = toScan(out.arm.root);
+  out.arm.elbow = toScan(out.arm.elbow);
+  out.arm.upperPoint = toScan(out.arm.upperPoint);
+  out.arm.forePoint = toScan(out.arm.forePoint);
+  out.arm.upperDir = scanFromT * out.arm.upperDir;
+  out.arm.foreDir = scanFromT * out.arm.foreDir;
+  for (auto& p : out.arm.centreline) p = toScan(p);
+  for (int i : out.arm.samples) out.part[static_cast<std::size_t>(i)] = Part::Arm;
+  const double upSign = best->upSign;
+  out.trunkTopMm = upSign > 0 ? zMin + (hi + 1) * kSliceMm : -(zMin + lo * kSliceMm);
+  out.trunkBottomMm = upSign > 0 ? zMin + lo * kSliceMm : -(zMin + (hi + 1) * kSliceMm);
+  out.hasNeck = neckAt(best->upSign);
+
+  // Confidence: each factor is 1 when its cue is unambiguous.
+  double second = 0.0;
+  for (const Candidate& c : candidates)
+    if (&c != best && sideOf(c) != out.side) second = std::max(second, c.score);
+  const double cVertical = given ? 1.0 : clamp01((1.0 - eigenRatio) / 0.4);
+  const double cSymmetry = given ? 1.0 : clamp01(1.0 - (plane.residualMm - 6.0) / 20.0);
+  const double cPosture = clamp01(best->score);
+  const double cSide =
+      options.side != SideRequest::Auto ? 1.0 : clamp01(0.5 + (best->score - second));
+  out.confidence = cVertical * cSymmetry * cPosture * cSide;
+  out.notes.push_back(
+      fmt::format("vertical: normal-variance ratio {:.2f} (factor {:.2f})", eigenRatio, cVertical));
+  out.notes.push_back(fmt::format("mid-sagittal mirror residual {:.1f} mm (factor {:.2f})",
+                                  plane.residualMm, cSymmetry));
+  out.notes.push_back(fmt::format("scanned arm: {} (factor {:.2f})", best->reason, cPosture));
+  out.notes.push_back(fmt::format("side {}: other side's posture score {:.2f} (factor {:.2f})",
+                                  sideName(out.side), second, cSide));
+  return out;
+}
+
+}  // namespace exofit::landmarks::detail
