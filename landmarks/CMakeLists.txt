@@ -10,7 +10,10 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree)
 
 exofit_module(landmarks
   SOURCES
+    src/arm_geometry.cpp
     src/body_analysis.cpp
+    src/debug_images.cpp
+    src/detect_landmarks.cpp
     src/image_analysis.cpp
     src/mesh_queries.cpp
     src/surface_sample.cpp
