@@ -12,8 +12,11 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 
 exofit_module(io
   SOURCES
+    src/body_frame_json.cpp
     src/file_access.cpp
     src/json_support.cpp
+    src/landmark_overrides_json.cpp
+    src/landmarks_json.cpp
     src/mesh_io.cpp
     src/point_cloud_io.cpp
     src/truth_json.cpp

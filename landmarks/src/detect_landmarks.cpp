@@ -490,6 +490,29 @@ Status olecranon(Work& w) {
   return {};
 }
 
+// Convex hull of 2D points (Andrew's monotone chain), counter-clockwise.
+std::vector<Vector2d> convexHull2(std::vector<Vector2d> p) {
+  std::ranges::sort(p, [](const Vector2d& a, const Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  const auto cross = [](const Vector2d& o, const Vector2d& a, const Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
 // P8: centre of the narrowest forearm section before the hand widens ([PM18] §3 (5)).
 Status wristCentre(Work& w) {
   const Vector3d e = w.elbowCoarse, d = w.forearm.direction;
@@ -506,7 +529,7 @@ Status wristCentre(Work& w) {
   std::vector<Section> sections;
   // The forearm axis is followed from section to section (the forearm may bend at the wrist).
   Vector3d axisPoint = w.forearm.point + (e - w.forearm.point).dot(d) * d;
-  for (double t = 0.3 * len; t <= 0.85 * len; t += 4.0) {
+  for (double t = 0.35 * len; t <= 0.8 * len; t += 4.0) {
     const Vector3d c = axisPoint + t * d;
     std::vector<Segment2> segs;
     for (const Segment3& s : slicePlane(local, c, d)) {
@@ -514,19 +537,28 @@ Status wristCentre(Work& w) {
           b((s[1] - c).dot(e1), (s[1] - c).dot(e2));
       if (a.norm() < 90.0 && b.norm() < 90.0) segs.push_back({a, b});
     }
-    const SectionBlobs blobs = sectionBlobs(segs, 1.0, 8.0);
-    int pick = -1;
-    double nearest = 1e9;
-    for (int b = 0; b < static_cast<int>(blobs.blobs.size()); ++b) {
-      const double dist = blobs.blobs[static_cast<std::size_t>(b)].centroidMm.norm();
-      if (dist < nearest && blobs.blobs[static_cast<std::size_t>(b)].areaMm2 > 300.0) {
-        nearest = dist;
-        pick = b;
-      }
+    // The whole section's convex hull: fingers and scan holes must not shrink it.
+    std::vector<Vector2d> pts;
+    for (const Segment2& sg : segs) {
+      pts.push_back(sg[0]);
+      pts.push_back(sg[1]);
     }
-    if (pick < 0 || nearest > 40.0) continue;
-    const Blob& bl = blobs.blobs[static_cast<std::size_t>(pick)];
-    sections.push_back({t, bl.areaMm2, c + bl.centroidMm.x() * e1 + bl.centroidMm.y() * e2});
+    if (pts.size() < 12) continue;
+    const std::vector<Vector2d> hull = convexHull2(pts);
+    double area = 0.0;
+    Vector2d centroid = Vector2d::Zero();
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Vector2d& p = hull[i];
+      const Vector2d& q = hull[(i + 1) % hull.size()];
+      const double cr = p.x() * q.y() - q.x() * p.y();
+      area += cr;
+      centroid += cr * (p + q);
+    }
+    if (std::abs(area) < 200.0) continue;
+    centroid /= 3.0 * area;
+    area = 0.5 * std::abs(area);
+    if (centroid.norm() > 40.0) continue;
+    sections.push_back({t, area, c + centroid.x() * e1 + centroid.y() * e2});
   }
   Vector3d p8;
   double depthRatio = 0.0;

@@ -48,7 +48,7 @@ std::optional<SideRequest> parseSideRequest(std::string_view text);
 // How detection runs. Every choice the spec leaves open is a field here.
 struct LandmarkOptions {
   SideRequest side = SideRequest::Auto;                  // the scanned arm, or auto
-  P4Reading p4 = P4Reading::Midpoint;                    // which reading of the P4 sentence
+  P4Reading p4 = P4Reading::Vertical;  // which reading of the P4 sentence (docs/accuracy.md)
   L3Sense l3 = L3Sense::TowardShoulder;                  // sense of the 45° turn of L2
   AxillaProjection axilla = AxillaProjection::Anterior;  // what the coronal silhouette shows
   double sampleSpacingMm = 4.0;         // working resolution of the surface sample, mm
