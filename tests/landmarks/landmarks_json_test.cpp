@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "exofit/io/landmarks_json.h"
+
+#include <gtest/gtest.h>
+
+#include "exofit/io/body_frame_json.h"
+#include "exofit/io/landmark_overrides_json.h"
+
+namespace exofit {
+namespace {
+
+LandmarkResult sampleResult() {
+  LandmarkResult r;
+  r.frame.bodyFromScan =
+      makeRigid(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(),
+                Eigen::Vector3d(10, -20, 30));
+  r.frame.side = Side::Left;
+  r.frame.confidence = 0.8;
+  for (LandmarkId id : kAllLandmarks) {
+    const double k = static_cast<double>(static_cast<int>(id));
+    r.landmarks[id] = Landmark{Eigen::Vector3d(k, 2 * k, -k), LandmarkSource::Detected, 0.5, "m"};
+    r.quality[id] = LandmarkQuality{0.5, "fit residual", 1.25 + k, "mm"};
+  }
+  r.landmarks[LandmarkId::P2].source = LandmarkSource::Override;
+  r.axes.a3 = Axis{Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0, 1)};
+  r.joints.ghMm = Eigen::Vector3d(4, 5, 6);
+  r.auxiliaryMm["P7_skin"] = Eigen::Vector3d(7, 8, 9);
+  r.status = DetectionStatus::LowConfidence;
+  r.warnings = {"P1: low confidence"};
+  r.options.p4 = P4Reading::Midpoint;
+  r.options.l3 = L3Sense::TowardNeck;
+  return r;
+}
+
+TEST(LandmarksJson, RoundTrip) {
+  io::LandmarksDocument doc{sampleResult(),    "scan.ply", std::string(64, 'a'),
+                            LengthUnit::Metre, true,       "exofit test"};
+  const auto back = io::landmarksFromJson(io::landmarksToJson(doc));
+  ASSERT_TRUE(back) << back.error().message;
+  const LandmarkResult& r = back->result;
+  EXPECT_EQ(back->scanSha256, doc.scanSha256);
+  EXPECT_EQ(back->scanUnit, LengthUnit::Metre);
+  EXPECT_EQ(r.frame.side, Side::Left);
+  EXPECT_TRUE(r.frame.bodyFromScan.isApprox(doc.result.frame.bodyFromScan, 1e-12));
+  EXPECT_EQ(r.landmarks.size(), kAllLandmarks.size());
+  EXPECT_EQ(r.landmarks.at(LandmarkId::P2).source, LandmarkSource::Override);
+  EXPECT_EQ(r.landmarks.at(LandmarkId::P9).positionMm,
+            doc.result.landmarks.at(LandmarkId::P9).positionMm);
+  EXPECT_DOUBLE_EQ(r.quality.at(LandmarkId::P3).value, doc.result.quality.at(LandmarkId::P3).value);
+  EXPECT_EQ(r.axes.a3.pointMm, doc.result.axes.a3.pointMm);
+  EXPECT_EQ(r.joints.ghMm, doc.result.joints.ghMm);
+  EXPECT_EQ(r.auxiliaryMm.at("P7_skin"), doc.result.auxiliaryMm.at("P7_skin"));
+  EXPECT_EQ(r.status, DetectionStatus::LowConfidence);
+  EXPECT_EQ(r.options.p4, P4Reading::Midpoint);
+  EXPECT_EQ(r.options.l3, L3Sense::TowardNeck);
+}
+
+TEST(LandmarksJson, CorruptDocumentsNameTheField) {
+  io::LandmarksDocument doc{sampleResult(), "scan.ply", "x", LengthUnit::Millimetre, true, ""};
+  std::string text = io::landmarksToJson(doc);
+  EXPECT_EQ(io::landmarksFromJson("{").error().code, ErrorCode::MalformedFile);
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return io::landmarksFromJson(t);
+  };
+  const auto badUnits = replaced("\"units\": \"mm\"", "\"units\": \"m\"");
+  ASSERT_FALSE(badUnits);
+  EXPECT_EQ(badUnits.error().code, ErrorCode::SchemaMismatch);
+  const auto badName = replaced("\"P10\"", "\"P12\"");
+  ASSERT_FALSE(badName);
+  EXPECT_EQ(badName.error().code, ErrorCode::SchemaMismatch);
+  EXPECT_NE(badName.error().message.find("P12"), std::string::npos);
+}
+
+TEST(OverridesJson, RoundTripAndErrors) {
+  LandmarkOverrides o;
+  o.positionsMm[LandmarkId::P4Prime] = Eigen::Vector3d(1.5, -2, 3);
+  o.positionsMm[LandmarkId::P7] = Eigen::Vector3d(4, 5, 6.25);
+  std::string sha;
+  const auto back = io::overridesFromJson(io::overridesToJson(o, "abc"), &sha);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(sha, "abc");
+  EXPECT_EQ(back->positionsMm, o.positionsMm);
+  const auto wrongFrame = io::overridesFromJson(
+      R"({"schema":"exofit.landmark_overrides","schema_version":1,"units":"mm","frame":"body","landmarks_mm":{}})");
+  ASSERT_FALSE(wrongFrame);
+  EXPECT_EQ(wrongFrame.error().code, ErrorCode::SchemaMismatch);
+  const auto nonFinite = io::overridesFromJson(
+      R"({"schema":"exofit.landmark_overrides","schema_version":1,"units":"mm","frame":"scan","landmarks_mm":{"P1":[1,2,"x"]}})");
+  ASSERT_FALSE(nonFinite);
+  EXPECT_EQ(nonFinite.error().code, ErrorCode::SchemaMismatch);
+}
+
+TEST(FrameJson, ReadsFrameAndLandmarksDocuments) {
+  io::GivenFrame f{sampleResult().frame.bodyFromScan, Side::Right};
+  const auto back = io::frameFromJson(io::frameToJson(f));
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_TRUE(back->bodyFromScan.isApprox(f.bodyFromScan, 1e-12));
+  EXPECT_EQ(back->side, Side::Right);
+  io::LandmarksDocument doc{sampleResult(), "scan.ply", "x", LengthUnit::Millimetre, true, ""};
+  const auto fromLandmarks = io::frameFromJson(io::landmarksToJson(doc));
+  ASSERT_TRUE(fromLandmarks) << fromLandmarks.error().message;
+  EXPECT_EQ(fromLandmarks->side, Side::Left);
+  const auto notRigid = io::frameFromJson(
+      R"({"schema":"exofit.frame","schema_version":1,"units":"mm","body_from_scan":[[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})");
+  ASSERT_FALSE(notRigid);
+  EXPECT_EQ(notRigid.error().code, ErrorCode::SchemaMismatch);
+}
+
+}  // namespace
+}  // namespace exofit
