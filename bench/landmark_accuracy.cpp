@@ -53,7 +53,10 @@ std::vector<Truth> makehumanBodies(const fs::path& dir) {
   std::ranges::sort(files);
   for (const auto& jpath : files) {
     const fs::path ply = fs::path(jpath).replace_extension(".ply");
-    auto loaded = io::readMesh(ply, {.units = LengthUnit::Metre, .requireManifold = false});
+    io::MeshReadOptions read;
+    read.units = LengthUnit::Metre;
+    read.requireManifold = false;
+    auto loaded = io::readMesh(ply, read);
     if (!loaded) continue;
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(jpath));
     const auto& l = j["ground_truth_posed"]["L"];
@@ -77,8 +80,10 @@ std::vector<Truth> makehumanBodies(const fs::path& dir) {
 
 std::optional<Truth> exofitBody(const fs::path& scan, const fs::path& truthPath) {
   auto truth = io::readTruth(truthPath);
-  auto loaded = io::readMesh(scan, {.units = truth ? std::optional(truth->meshUnit) : std::nullopt,
-                                    .requireManifold = false});
+  io::MeshReadOptions read;
+  if (truth) read.units = truth->meshUnit;
+  read.requireManifold = false;
+  auto loaded = io::readMesh(scan, read);
   if (!truth || !loaded) return std::nullopt;
   Truth t;
   t.name = scan.stem().string();
@@ -175,7 +180,9 @@ int main(int argc, char** argv) {
               makeRigid(q.toRotationMatrix(), Eigen::Vector3d(n(g), n(g), n(g)) * 700.0);
           const Mesh scan = transformMesh(moved, withNoise(b.mesh, sigma, g));
           ++runs;
-          const auto found = landmarks::detectLandmarks(scan, {.p4 = reading});
+          LandmarkOptions options;
+          options.p4 = reading;
+          const auto found = landmarks::detectLandmarks(scan, options);
           if (!found) {
             ++failures;
             std::fprintf(stderr, "%s σ=%.1f #%d: %s\n", b.name.c_str(), sigma, t,

@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
   }
   long target = 500000;
   int runs = 3;
-  io::MeshReadOptions read{.requireManifold = false};
+  io::MeshReadOptions read;
+  read.requireManifold = false;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     if (k == "--vertices") target = std::atol(argv[i + 1]);

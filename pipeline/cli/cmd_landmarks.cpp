@@ -60,8 +60,8 @@ int runLandmarks(const LandmarksCommandOptions& o) {
   LandmarkOverrides overrides;
   if (!o.overrides.empty()) {
     std::string named;
-    const Result<LandmarkOverrides> read = io::readOverrides(o.overrides, &named);
-    if (!read) return reportError(read.error(), o.common);
+    const Result<LandmarkOverrides> given = io::readOverrides(o.overrides, &named);
+    if (!given) return reportError(given.error(), o.common);
     if (!named.empty() && named != *sha)
       return reportError(
           Error{ErrorCode::SchemaMismatch,
@@ -69,7 +69,7 @@ int runLandmarks(const LandmarksCommandOptions& o) {
                             "scan {}…); remove scan_sha256 to use them anyway",
                             o.overrides, named.substr(0, 12), sha->substr(0, 12))},
           o.common);
-    overrides = *read;
+    overrides = *given;
   }
 
   landmarks::LandmarkDiagnostics partial;

@@ -3,7 +3,14 @@ find_package(nlohmann_json 3.11 REQUIRED)
 exofit_test(landmarks
   SOURCES
     detect_landmarks_test.cpp
-    landmarks_cli_test.cpp
     landmarks_json_test.cpp
     ../support/test_meshes.cpp
   DEPS exofit::landmarks exofit::io nlohmann_json::nlohmann_json)
+# Detection on whole bodies takes seconds each: these run in the slow suite.
+exofit_test(landmarks_slow
+  SOURCES
+    detect_landmarks_slow_test.cpp
+    landmarks_cli_test.cpp
+    ../support/test_meshes.cpp
+  DEPS exofit::landmarks exofit::io nlohmann_json::nlohmann_json
+  LABELS slow)

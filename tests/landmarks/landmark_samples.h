@@ -33,7 +33,9 @@ inline Eigen::Vector3d mm(const nlohmann::json& j) {
 inline std::optional<PosedSample> loadPosedSample(const std::string& name) {
   const auto dir = posedSampleDir();
   if (!std::filesystem::exists(dir / (name + ".ply"))) return std::nullopt;
-  auto loaded = io::readMesh(dir / (name + ".ply"), {.units = LengthUnit::Metre});
+  io::MeshReadOptions read;
+  read.units = LengthUnit::Metre;
+  auto loaded = io::readMesh(dir / (name + ".ply"), read);
   if (!loaded) return std::nullopt;
   std::ifstream in(dir / (name + ".json"));
   const nlohmann::json j = nlohmann::json::parse(in);

@@ -56,7 +56,7 @@ struct LandmarkOptions {
   double scDepthMm = 20.0;              // SC joint centre behind the P1 skin point along A1, mm
   double bulgeScaleMm = 9.0;            // radius of the bony bulges looked for (SC, olecranon), mm
   double minConfidence = 0.3;           // below this a landmark is reported as low confidence
-  std::optional<BodyFrame> givenFrame;  // a user frame: skips frame detection (side is kept)
+  std::optional<BodyFrame> givenFrame = std::nullopt;  // a user frame: skips frame detection
 };
 
 // Hand-placed landmark positions that replace detected ones (spec §2, last paragraph).
