@@ -1,5 +1,10 @@
 
 # SPDX-License-Identifier: GPL-3.0-or-later
+add_executable(scan_simulator_bench scan_simulator_bench.cpp
+               ${PROJECT_SOURCE_DIR}/tests/support/implicit_bodies.cpp)
+target_include_directories(scan_simulator_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(scan_simulator_bench PRIVATE exofit::mannequin)
+exofit_apply_warnings(scan_simulator_bench)
 # landmarks: time and peak memory of detection on a finely meshed body, and the accuracy study.
 find_package(nlohmann_json 3.11 REQUIRED)
 add_executable(exofit_bench_landmarks landmarks_bench.cpp)
