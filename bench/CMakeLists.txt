@@ -1,5 +1,18 @@
-
 # SPDX-License-Identifier: GPL-3.0-or-later
+# Benchmarks print figures; docs/performance.md records them with the command that reproduces them.
+find_package(assimp REQUIRED)
+
+# io: read + validate a 1 M-triangle binary STL and binary PLY, one fresh process per measurement.
+add_executable(exofit_bench_io io_read_bench.cpp)
+target_link_libraries(exofit_bench_io PRIVATE exofit::io assimp::assimp)
+exofit_apply_warnings(exofit_bench_io)
+if(EXOFIT_BUILD_TESTS)
+  # A tiny run keeps the benchmark from rotting; figures come from full runs only.
+  add_test(NAME bench_io_smoke COMMAND exofit_bench_io --triangles 2000 --runs 1)
+  set_tests_properties(bench_io_smoke PROPERTIES LABELS bench)
+endif()
+
+# mannequin: the scan simulator.
 add_executable(scan_simulator_bench scan_simulator_bench.cpp
                ${PROJECT_SOURCE_DIR}/tests/support/implicit_bodies.cpp)
 target_include_directories(scan_simulator_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -14,3 +27,9 @@ add_executable(exofit_landmark_accuracy landmark_accuracy.cpp)
 target_link_libraries(exofit_landmark_accuracy PRIVATE exofit::landmarks exofit::io
                                                        nlohmann_json::nlohmann_json)
 exofit_apply_warnings(exofit_landmark_accuracy)
+
+# Forward-kinematics throughput (docs/performance.md, "Kinematics").
+find_package(benchmark REQUIRED)
+add_executable(exofit_bench_kinematics kinematics_bench.cpp)
+target_link_libraries(exofit_bench_kinematics PRIVATE exofit::kinematics benchmark::benchmark)
+exofit_apply_warnings(exofit_bench_kinematics)

@@ -15,6 +15,8 @@ exofit_module(io
   SOURCES
     src/assimp_import.cpp
     src/body_frame_json.cpp
+    src/device_json.cpp
+    src/document_schema.cpp
     src/file_access.cpp
     src/file_hash.cpp
     src/format_checks.cpp
@@ -25,6 +27,8 @@ exofit_module(io
     src/mesh_io.cpp
     src/mesh_writers.cpp
     src/off_format.cpp
+    src/params_json.cpp
+    src/ply_binary_reader.cpp
     src/point_cloud_io.cpp
     src/point_cloud_text.cpp
     src/stl_binary_reader.cpp

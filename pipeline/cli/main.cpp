@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
-       {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addSimulateScanCommand})
+       {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addSimulateScanCommand,
+        &cli::addParamsCommand, &cli::addFkCommand, &cli::addSsmCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
