@@ -4,11 +4,19 @@
 // the errors against truth are summarised per landmark, joint centre, axis and segment length.
 //
 //   exofit_landmark_accuracy [--makehuman DIR] [--pair SCAN TRUTH.json]... [--transforms N]
-//                            [--noise SIGMA_MM,...] [--seed N]
+//                            [--noise SIGMA_MM,...] [--seed N] [--simulate] [--spacing MM]
+//                            [--verbose]
 //
 // Bodies: the MakeHuman posed samples (DIR/NAME.ply + NAME.json, truth = the rig's joints; P1 is
 // compared with SC_skin_anterior and SC in the coronal plane only, see the data's SOURCE.md) and
 // exofit truth files (exofit mannequin / simulate-scan).
+// Scans: with --simulate each run is a scan made by the scan simulator (exofit simulate-scan's
+// library: ray casting, TSDF fusion, holes, correlated depth noise σ, a random rigid frame, the
+// head cropped on every other run) and handed to the landmark stage in metres on every other run
+// (the unit then inferred); without it, the body mesh itself after a random rigid motion with
+// per-vertex noise along the normals.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +33,8 @@
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/truth_json.h"
 #include "exofit/landmarks/detect_landmarks.h"
+#include "exofit/landmarks/landmark_stage.h"
+#include "exofit/mannequin/scan_simulator.h"
 
 namespace {
 
@@ -39,7 +49,17 @@ struct Truth {
   Side side = Side::Left;
   std::map<std::string, Eigen::Vector3d> points;  // GH, elbow, wrist, SC, P1 (skin), …
   std::map<std::string, Eigen::Vector3d> axes;    // A3, A5 directions
+  SubjectTruth truth;                             // for the scan simulator (joints, frame, side)
 };
+
+// The truth after the body moved by `newFromOld` (mm).
+Truth moved(const Truth& b, const Rigid3& newFromOld) {
+  Truth t = b;
+  t.bodyFromMesh = b.bodyFromMesh * newFromOld.linear().transpose();
+  for (auto& [name, p] : t.points) p = newFromOld * p;
+  for (auto& [name, d] : t.axes) d = newFromOld.linear() * d;
+  return t;
+}
 
 Eigen::Vector3d mmOf(const nlohmann::json& j) {
   return Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()) * 1000.0;
@@ -73,6 +93,14 @@ std::vector<Truth> makehumanBodies(const fs::path& dir) {
     t.axes["A3"] = (t.points["elbow"] - t.points["GH"]).normalized();
     t.axes["A5"] = Eigen::Vector3d(l["elbow_flexion_axis"][0], l["elbow_flexion_axis"][1],
                                    l["elbow_flexion_axis"][2]);
+    t.truth.subjectId = t.name;
+    t.truth.side = Side::Left;
+    t.truth.meshUnit = LengthUnit::Metre;
+    t.truth.bodyFromMesh = makeRigid(t.bodyFromMesh, Eigen::Vector3d::Zero());
+    t.truth.joints = {.scMm = t.points["SC"],
+                      .ghMm = t.points["GH"],
+                      .elbowMm = t.points["elbow"],
+                      .wristMm = t.points["wrist"]};
     out.push_back(std::move(t));
   }
   return out;
@@ -90,6 +118,7 @@ std::optional<Truth> exofitBody(const fs::path& scan, const fs::path& truthPath)
   t.mesh = loaded->mesh;
   t.bodyFromMesh = truth->bodyFromMesh.linear();
   t.side = truth->side;
+  t.truth = *truth;
   t.points["GH"] = truth->joints.ghMm;
   t.points["elbow"] = truth->joints.elbowMm;
   t.points["wrist"] = truth->joints.wristMm;
@@ -136,6 +165,8 @@ int main(int argc, char** argv) {
   int transforms = 3;
   unsigned seed = 1;
   std::vector<double> noise{0.0, 1.0, 2.0};
+  bool simulate = false, verbose = false;
+  double spacing = 2.0;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--makehuman" && i + 1 < argc) {
@@ -146,6 +177,12 @@ int main(int argc, char** argv) {
       i += 2;
     } else if (k == "--transforms" && i + 1 < argc) {
       transforms = std::atoi(argv[++i]);
+    } else if (k == "--simulate") {
+      simulate = true;
+    } else if (k == "--verbose") {
+      verbose = true;
+    } else if (k == "--spacing" && i + 1 < argc) {
+      spacing = std::atof(argv[++i]);
     } else if (k == "--seed" && i + 1 < argc) {
       seed = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (k == "--noise" && i + 1 < argc) {
@@ -165,32 +202,83 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no bodies (give --makehuman DIR or --pair SCAN TRUTH)\n");
     return 2;
   }
-  for (const P4Reading reading : {P4Reading::Vertical, P4Reading::Midpoint}) {
+  struct Tally {
     std::map<std::string, Stats> err;
     std::map<std::string, std::vector<double>> signedSeg;
     int runs = 0, failures = 0, wrongSide = 0;
-    std::mt19937 g(seed);
-    for (const Truth& b : bodies)
-      for (double sigma : noise)
-        for (int t = 0; t < transforms; ++t) {
+  };
+  const P4Reading readings[] = {P4Reading::Vertical, P4Reading::Midpoint};
+  std::map<P4Reading, Tally> tallies;
+  std::mt19937 g(seed);
+  int scanIndex = 0;
+  for (const Truth& body : bodies)
+    for (double sigma : noise)
+      for (int t = 0; t < transforms; ++t, ++scanIndex) {
+        Mesh scan;
+        Truth b;
+        bool inMetres = false;
+        if (simulate) {
+          mannequin::ScanSimulatorOptions so;
+          so.noiseMm = sigma;
+          so.spacingMm = spacing;
+          so.seed = seed * 1000u + static_cast<unsigned>(scanIndex);
+          if (scanIndex % 2 == 1) so.crop = {mannequin::CropRegion::Head};
+          const auto simulated = mannequin::simulateScan(body.mesh, body.truth, so);
+          if (!simulated) {
+            std::fprintf(stderr, "%s σ=%.1f #%d: scan simulation failed: %s\n", body.name.c_str(),
+                         sigma, t, simulated.error().message.c_str());
+            continue;
+          }
+          scan = simulated->mesh;
+          b = moved(body, simulated->scanFromInput);
+          inMetres = scanIndex % 2 == 1;
+        } else {
           std::normal_distribution<double> n;
           Eigen::Quaterniond q(n(g), n(g), n(g), n(g));
           q.normalize();
-          const Rigid3 moved =
+          const Rigid3 motion =
               makeRigid(q.toRotationMatrix(), Eigen::Vector3d(n(g), n(g), n(g)) * 700.0);
-          const Mesh scan = transformMesh(moved, withNoise(b.mesh, sigma, g));
-          ++runs;
-          LandmarkOptions options;
-          options.p4 = reading;
-          const auto found = landmarks::detectLandmarks(scan, options);
+          scan = transformMesh(motion, withNoise(body.mesh, sigma, g));
+          b = moved(body, motion);
+        }
+        if (inMetres) scan.vertices /= 1000.0;
+        for (const P4Reading reading : readings) {
+          Tally& tally = tallies[reading];
+          auto& err = tally.err;
+          auto& signedSeg = tally.signedSeg;
+          ++tally.runs;
+          landmarks::LandmarkStageOptions options;
+          options.detection.p4 = reading;
+          const auto found = landmarks::runLandmarkStage(scan, options);
           if (!found) {
-            ++failures;
-            std::fprintf(stderr, "%s σ=%.1f #%d: %s\n", b.name.c_str(), sigma, t,
+            ++tally.failures;
+            std::fprintf(stderr, "%s σ=%.1f #%d (%s): %s\n", b.name.c_str(), sigma, t,
+                         std::string(p4ReadingName(reading)).c_str(),
                          found.error().message.c_str());
             continue;
           }
-          const LandmarkResult r = transformLandmarkResult(found->result, moved.inverse());
-          if (r.frame.side != b.side) ++wrongSide;
+          const LandmarkResult& r = found->result;
+          if (r.frame.side != b.side) ++tally.wrongSide;
+          if (verbose) {
+            // Signed errors in the arm's own frame: along A3 (distal), along A5, and the third
+            // direction (in the shoulder rotation plane, toward the forearm).
+            const Eigen::Vector3d u = (b.points.at("elbow") - b.points.at("GH")).normalized();
+            Eigen::Vector3d n = u.cross(b.points.at("wrist") - b.points.at("elbow")).normalized();
+            const Eigen::Vector3d v = n.cross(u);
+            const auto arm = [&](const Eigen::Vector3d& e) {
+              return fmt::format("({:+.1f} {:+.1f} {:+.1f})", e.dot(u), e.dot(v), e.dot(n));
+            };
+            const Eigen::Vector3d eg = r.joints.ghMm - b.points.at("GH"),
+                                  ee = r.joints.elbowMm - b.points.at("elbow"),
+                                  ew = r.joints.wristMm - b.points.at("wrist");
+            const Eigen::Vector3d egBody = b.bodyFromMesh * eg;
+            std::fprintf(stderr,
+                         "%s σ=%.1f #%d (%s)%s: GH %.1f body(x y z)=(%+.1f %+.1f %+.1f) | elbow "
+                         "%.1f arm(u v n)=%s | wrist %.1f arm=%s\n",
+                         b.name.c_str(), sigma, t, std::string(p4ReadingName(reading)).c_str(),
+                         inMetres ? " [m]" : "", eg.norm(), egBody.x(), egBody.y(), egBody.z(),
+                         ee.norm(), arm(ee).c_str(), ew.norm(), arm(ew).c_str());
+          }
           const auto point = [&](const std::string& name, const Eigen::Vector3d& p) {
             if (b.points.contains(name)) err[name].v.push_back((p - b.points.at(name)).norm());
           };
@@ -222,11 +310,18 @@ int main(int argc, char** argv) {
           signedSeg["d4"].push_back((r.joints.wristMm - r.joints.elbowMm).norm() -
                                     (b.points.at("wrist") - b.points.at("elbow")).norm());
         }
+      }
+  for (const P4Reading reading : readings) {
+    const Tally& tally = tallies[reading];
+    const auto& err = tally.err;
+    const auto& signedSeg = tally.signedSeg;
+    const int runs = tally.runs, failures = tally.failures, wrongSide = tally.wrongSide;
     std::printf("\n### P4 reading: %s\n\n", std::string(p4ReadingName(reading)).c_str());
     std::printf(
-        "%d bodies × %zu noise levels × %d rigid motions = %d runs; %d failed (%.1f %%); "
+        "%d bodies × %zu noise levels × %d %s = %d runs; %d failed (%.1f %%); "
         "side wrong %d times\n\n",
-        static_cast<int>(bodies.size()), noise.size(), transforms, runs, failures,
+        static_cast<int>(bodies.size()), noise.size(), transforms,
+        simulate ? "simulated scans" : "rigid motions", runs, failures,
         100.0 * failures / std::max(runs, 1), wrongSide);
     std::printf("| quantity | n | median | p95 | max |\n|---|---|---|---|---|\n");
     for (const auto& [name, s] : err)

@@ -15,6 +15,7 @@ exofit_module(landmarks
     src/debug_images.cpp
     src/detect_landmarks.cpp
     src/image_analysis.cpp
+    src/landmark_stage.cpp
     src/mesh_queries.cpp
     src/surface_sample.cpp
   PUBLIC_DEPS exofit::core

@@ -80,11 +80,26 @@ std::string_view detectionStatusName(DetectionStatus s) {
   return s == DetectionStatus::Ok ? "ok" : "low_confidence";
 }
 
+double halfThicknessAt(const ParameterMeasures& m, double fraction) {
+  const auto& p = m.halfThicknessProfile;
+  if (p.empty()) return m.upperArmHalfThicknessMm;
+  if (fraction <= p.front().first) return p.front().second;
+  if (fraction >= p.back().first) return p.back().second;
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (fraction <= p[i].first) {
+      const double s = (fraction - p[i - 1].first) / (p[i].first - p[i - 1].first);
+      return p[i - 1].second + s * (p[i].second - p[i - 1].second);
+    }
+  return p.back().second;
+}
+
 LandmarkResult transformLandmarkResult(const LandmarkResult& result, const Rigid3& newFromOld) {
   LandmarkResult out = result;
   out.frame.bodyFromScan = result.frame.bodyFromScan * newFromOld.inverse();
   for (auto& [id, l] : out.landmarks) l.positionMm = newFromOld * l.positionMm;
   for (auto& [name, p] : out.auxiliaryMm) p = newFromOld * p;
+  if (out.parameterMeasures)
+    out.parameterMeasures->backPlateMm = newFromOld * result.parameterMeasures->backPlateMm;
   out.axes = AxisSet{moveAxis(result.axes.a1, newFromOld), moveAxis(result.axes.a2, newFromOld),
                      moveAxis(result.axes.a3, newFromOld), moveAxis(result.axes.a4, newFromOld),
                      moveAxis(result.axes.a5, newFromOld)};

@@ -47,4 +47,43 @@ Result<ParameterInputs> parameterInputsFromTruth(const SubjectTruth& truth) {
   return in;
 }
 
+Result<ParameterInputs> parameterInputsFromLandmarks(const LandmarkResult& result,
+                                                     const std::string& scanSha256,
+                                                     double ringFraction) {
+  if (!(ringFraction > 0.0 && ringFraction < 1.0))
+    return fail(ErrorCode::InvalidParameters,
+                fmt::format("the A3 ring position {} is not inside the upper arm (0 < b1/d3 < 1)",
+                            ringFraction));
+  if (!result.parameterMeasures)
+    return fail(ErrorCode::MissingData,
+                "the landmarks carry no parameter measures (back plate, upper-arm half-thickness "
+                "t): the file predates them; re-run exofit landmarks on the scan");
+  const ParameterMeasures& m = *result.parameterMeasures;
+  ParameterInputs in;
+  in.inputKind = "landmarks";
+  in.sourceScanSha256 = scanSha256;
+  in.side = result.frame.side;
+  in.bodyFromSource = result.frame.bodyFromScan;
+  in.joints = result.joints;
+  in.axes = result.axes;
+  in.backPlateMm = m.backPlateMm;
+  in.upperArmHalfThicknessMm = halfThicknessAt(m, ringFraction);
+  in.landmarks = result.landmarks;
+  for (const auto& [id, l] : result.landmarks)
+    if (l.confidence < result.options.minConfidence)
+      in.qualityFlags.push_back(QualityFlag{
+          .code = fmt::format("landmark_low_confidence_{}", landmarkName(id)),
+          .severity = FlagSeverity::Warning,
+          .message = fmt::format("{} was found with confidence {:.2f} ({}); check it in the "
+                                 "debug pictures or override it",
+                                 landmarkName(id), l.confidence, l.measure)});
+  if (result.frame.confidence < result.options.minConfidence)
+    in.qualityFlags.push_back(
+        QualityFlag{.code = "body_frame_low_confidence",
+                    .severity = FlagSeverity::Warning,
+                    .message = fmt::format("the body frame was found with confidence {:.2f}",
+                                           result.frame.confidence)});
+  return in;
+}
+
 }  // namespace exofit

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "exofit/core/atomic_file.h"
 #include "file_access.h"
 #include "json_support.h"
@@ -32,6 +34,7 @@ json optionsJson(const LandmarkOptions& o) {
           {"sc_depth_mm", o.scDepthMm},
           {"bulge_scale_mm", o.bulgeScaleMm},
           {"min_confidence", o.minConfidence},
+          {"ring_fraction", o.ringFraction},
           {"frame_given", o.givenFrame.has_value()}};
 }
 
@@ -70,6 +73,11 @@ Result<LandmarkOptions> optionsFrom(const json& j) {
     if (!v) return pass(v);
     *slots[i] = *v;
   }
+  if (j.contains("ring_fraction")) {
+    auto v = requireNumber(j, "ring_fraction", w);
+    if (!v) return pass(v);
+    o.ringFraction = *v;
+  }
   return o;
 }
 
@@ -98,7 +106,16 @@ std::string landmarksToJson(const LandmarksDocument& doc) {
   }
   json aux = json::object();
   for (const auto& [name, p] : r.auxiliaryMm) aux[name] = vec3Json(p);
-  const json out = {
+  json measures = nullptr;
+  if (const auto& m = r.parameterMeasures) {
+    json profile = json::array();
+    for (const auto& [f, t] : m->halfThicknessProfile) profile.push_back({f, t});
+    measures = {{"back_plate_mm", vec3Json(m->backPlateMm)},
+                {"ring_fraction", m->ringFraction},
+                {"upper_arm_half_thickness_mm", m->upperArmHalfThicknessMm},
+                {"half_thickness_profile", profile}};
+  }
+  json out = {
       {"schema", kSchema},
       {"schema_version", kLandmarksSchemaVersion},
       {"generator", doc.generator},
@@ -127,6 +144,7 @@ std::string landmarksToJson(const LandmarksDocument& doc) {
       {"auxiliary_points_mm", aux},
       {"options", optionsJson(r.options)},
   };
+  if (!measures.is_null()) out["parameter_measures"] = measures;
   return out.dump(1) + "\n";
 }
 
@@ -249,6 +267,45 @@ Result<LandmarksDocument> landmarksFromJson(std::string_view text) {
       if (!p) return pass(p);
       r.auxiliaryMm[name] = *p;
     }
+  if (j.contains("parameter_measures")) {
+    const std::string_view mw = "landmarks.parameter_measures";
+    auto mj = requireField(j, "parameter_measures", w);
+    if (!mj) return pass(mj);
+    auto plate = requireVec3(**mj, "back_plate_mm", mw);
+    auto fraction = requireNumber(**mj, "ring_fraction", mw);
+    auto thickness = requireNumber(**mj, "upper_arm_half_thickness_mm", mw);
+    if (!plate) return pass(plate);
+    if (!fraction) return pass(fraction);
+    if (!thickness) return pass(thickness);
+    ParameterMeasures m{.backPlateMm = *plate,
+                        .ringFraction = *fraction,
+                        .upperArmHalfThicknessMm = *thickness,
+                        .halfThicknessProfile = {}};
+    if ((*mj)->contains("half_thickness_profile")) {
+      const json& profile = (**mj)["half_thickness_profile"];
+      if (!profile.is_array())
+        return fail(ErrorCode::SchemaMismatch,
+                    "landmarks.parameter_measures.half_thickness_profile must be an array of "
+                    "[fraction, mm] pairs");
+      for (const json& e : profile) {
+        if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number())
+          return fail(ErrorCode::SchemaMismatch,
+                      "landmarks.parameter_measures.half_thickness_profile must be an array of "
+                      "[fraction, mm] pairs");
+        const double f = e[0].get<double>(), v = e[1].get<double>();
+        if (!std::isfinite(f) || !std::isfinite(v))
+          return fail(ErrorCode::NonFiniteValue,
+                      "landmarks.parameter_measures.half_thickness_profile holds a non-finite "
+                      "number");
+        if (!m.halfThicknessProfile.empty() && f <= m.halfThicknessProfile.back().first)
+          return fail(ErrorCode::SchemaMismatch,
+                      "landmarks.parameter_measures.half_thickness_profile fractions must "
+                      "ascend");
+        m.halfThicknessProfile.emplace_back(f, v);
+      }
+    }
+    r.parameterMeasures = m;
+  }
   auto opts = requireField(j, "options", w);
   if (!opts) return pass(opts);
   auto o = optionsFrom(**opts);

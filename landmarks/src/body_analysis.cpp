@@ -450,6 +450,13 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
   } else {
     auto [axis, ratio] = tubeAxis(s, nullptr);
     eigenRatio = ratio;
+    // An upright trunk's normals lie mostly horizontal; normals spread evenly over all directions
+    // (a ball, a blob) leave no vertical to find.
+    if (ratio > 0.9)
+      return fail(ErrorCode::NotABody,
+                  fmt::format("the surface has no long axis (its normals point evenly in every "
+                              "direction, variance ratio {:.2f}): not a torso with an arm",
+                              ratio));
     plane = findMidSagittal(s, index, axis);
     tx = plane.normal;
     tz = (axis - axis.dot(tx) * tx).normalized();

@@ -63,18 +63,16 @@ Canvas canvasOf(const Image2& img, const std::function<cv::Vec3b(float)>& colour
   return cv;
 }
 
-Status save(const std::filesystem::path& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes))
-    return fail(ErrorCode::OutputWriteFailed, path.string() + ": PNG encoding failed");
-  return writeFileAtomically(
-      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+Result<DebugPicture> encode(std::string name, const cv::Mat& image) {
+  DebugPicture picture{std::move(name), image.cols, image.rows, {}};
+  if (!cv::imencode(".png", image, picture.png))
+    return fail(ErrorCode::OutputWriteFailed, picture.name + ": PNG encoding failed");
+  return picture;
 }
 
 Vector2d xz(const Vector3d& p) { return {p.x(), p.z()}; }
 
-Status coronalPicture(const LandmarkDiagnostics& d, const std::optional<LandmarkResult>& result,
-                      const std::filesystem::path& path) {
+cv::Mat coronalPicture(const LandmarkDiagnostics& d, const std::optional<LandmarkResult>& result) {
   const CoronalDiagnostics& c = d.coronal;
   Canvas cv = canvasOf(c.silhouette, [](float v) {
     return v > 0.5f ? cv::Vec3b(215, 215, 215) : cv::Vec3b(255, 255, 255);
@@ -97,10 +95,10 @@ Status coronalPicture(const LandmarkDiagnostics& d, const std::optional<Landmark
   cv.title(
       fmt::format("P4 reading: {}", result ? std::string(p4ReadingName(result->options.p4)) : "?"),
       1);
-  return save(path, cv.image);
+  return cv.image;
 }
 
-Status sternumPicture(const LandmarkDiagnostics& d, const std::filesystem::path& path) {
+cv::Mat sternumPicture(const LandmarkDiagnostics& d) {
   const SternumDiagnostics& s = d.sternum;
   // Colour range: the 95th percentile of |relief|, so a few steep edges do not flatten the rest.
   std::vector<float> mags;
@@ -131,10 +129,10 @@ Status sternumPicture(const LandmarkDiagnostics& d, const std::filesystem::path&
       fmt::format("Sternum region R1, surface relief (blue -{0:.1f} mm, red +{0:.1f} mm); "
                   "lines: midline, jugular notch",
                   span));
-  return save(path, cv.image);
+  return cv.image;
 }
 
-Status elbowPicture(const LandmarkDiagnostics& d, const std::filesystem::path& path) {
+cv::Mat elbowPicture(const LandmarkDiagnostics& d) {
   const ElbowDiagnostics& e = d.elbow;
   Canvas cv = canvasOf(e.silhouette, [](float v) {
     return v > 0.5f ? cv::Vec3b(215, 215, 215) : cv::Vec3b(255, 255, 255);
@@ -150,12 +148,12 @@ Status elbowPicture(const LandmarkDiagnostics& d, const std::filesystem::path& p
   cv.point({0.0, 0.0}, kOrange, "P7");
   cv.point(e.p8, kRed, "P8");
   cv.title("Shoulder rotation plane (A3 horizontal, orange; L6 magenta; arm edges green)");
-  return save(path, cv.image);
+  return cv.image;
 }
 
 // Shaded render of the scan in the working frame with landmarks and axes.
-Status axesPicture(const Mesh& scan, const LandmarkDiagnostics& d, const LandmarkResult& r,
-                   bool side, const std::filesystem::path& path) {
+cv::Mat axesPicture(const Mesh& scan, const LandmarkDiagnostics& d, const LandmarkResult& r,
+                    bool side) {
   using namespace detail;
   Mesh m = scan;
   m.vertices = (scan.vertices * d.workFromScan.linear().transpose()).rowwise() +
@@ -208,32 +206,56 @@ Status axesPicture(const Mesh& scan, const LandmarkDiagnostics& d, const Landmar
   cv.title(fmt::format("side {}, frame confidence {:.2f}, overall {:.2f}", sideName(r.frame.side),
                        r.frame.confidence, r.overallConfidence),
            1);
-  return save(path, cv.image);
+  return cv.image;
 }
 
 }  // namespace
 
-Status writeDebugImages(const Mesh& scanMm, const LandmarkDiagnostics& diagnostics,
-                        const std::optional<LandmarkResult>& result,
-                        const std::filesystem::path& dir) {
+Result<std::vector<DebugPicture>> renderDebugImages(const Mesh& scanMm,
+                                                    const LandmarkDiagnostics& diagnostics,
+                                                    const std::optional<LandmarkResult>& result) {
+  std::vector<std::pair<std::string, cv::Mat>> images;
+  if (diagnostics.coronal.silhouette.width > 0)
+    images.emplace_back("coronal.png", coronalPicture(diagnostics, result));
+  if (diagnostics.sternum.relief.width > 0)
+    images.emplace_back("sternum.png", sternumPicture(diagnostics));
+  if (diagnostics.elbow.silhouette.width > 0)
+    images.emplace_back("elbow.png", elbowPicture(diagnostics));
+  if (result) {
+    images.emplace_back("axes_front.png", axesPicture(scanMm, diagnostics, *result, false));
+    images.emplace_back("axes_side.png", axesPicture(scanMm, diagnostics, *result, true));
+  }
+  std::vector<DebugPicture> out;
+  for (auto& [name, image] : images) {
+    auto picture = encode(name, image);
+    if (!picture) return std::unexpected(picture.error());
+    out.push_back(std::move(*picture));
+  }
+  return out;
+}
+
+Status writeDebugPictures(const std::vector<DebugPicture>& pictures,
+                          const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec)
     return fail(ErrorCode::OutputWriteFailed,
                 fmt::format("{}: cannot create the debug folder ({})", dir.string(), ec.message()));
-  if (diagnostics.coronal.silhouette.width > 0)
-    if (Status s = coronalPicture(diagnostics, result, dir / "coronal.png"); !s) return s;
-  if (diagnostics.sternum.relief.width > 0)
-    if (Status s = sternumPicture(diagnostics, dir / "sternum.png"); !s) return s;
-  if (diagnostics.elbow.silhouette.width > 0)
-    if (Status s = elbowPicture(diagnostics, dir / "elbow.png"); !s) return s;
-  if (result) {
-    if (Status s = axesPicture(scanMm, diagnostics, *result, false, dir / "axes_front.png"); !s)
+  for (const DebugPicture& p : pictures)
+    if (Status s = writeFileAtomically(
+            dir / p.name,
+            std::string_view(reinterpret_cast<const char*>(p.png.data()), p.png.size()));
+        !s)
       return s;
-    if (Status s = axesPicture(scanMm, diagnostics, *result, true, dir / "axes_side.png"); !s)
-      return s;
-  }
   return {};
+}
+
+Status writeDebugImages(const Mesh& scanMm, const LandmarkDiagnostics& diagnostics,
+                        const std::optional<LandmarkResult>& result,
+                        const std::filesystem::path& dir) {
+  auto pictures = renderDebugImages(scanMm, diagnostics, result);
+  if (!pictures) return std::unexpected(pictures.error());
+  return writeDebugPictures(*pictures, dir);
 }
 
 }  // namespace exofit::landmarks

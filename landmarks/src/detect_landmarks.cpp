@@ -8,10 +8,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "arm_geometry.h"
 #include "body_analysis.h"
@@ -761,6 +763,103 @@ void buildAxes(Work& w) {
   };
 }
 
+// Where A1 leaves the back: the most posterior crossing of the line through P1 along the coronal
+// normal (spec §3.1: the back plate). A hole there falls back to the most posterior surface
+// samples within 8 mm of the line; nullopt when the back is not in the scan.
+std::optional<Vector3d> backPlate(const Work& w) {
+  const Vector3d p1 = w.landmarkW(LandmarkId::P1);
+  const Mesh local = subMesh(
+      w.mesh, [&](const Vector3d& c) { return std::hypot(c.x() - p1.x(), c.z() - p1.z()) < 30.0; });
+  const std::vector<double> hits = lineHits(local, p1, Vector3d::UnitY());
+  if (!hits.empty() && hits.front() < -40.0) return p1 + hits.front() * Vector3d::UnitY();
+  double back = kNaN;
+  for (Eigen::Index i = 0; i < w.points.rows(); ++i) {
+    const Vector3d p = w.points.row(i).transpose();
+    if (std::hypot(p.x() - p1.x(), p.z() - p1.z()) > 8.0) continue;
+    const double t = p.y() - p1.y();
+    if (t < -40.0 && !(t >= back)) back = t;
+  }
+  if (!std::isfinite(back)) return std::nullopt;
+  return p1 + back * Vector3d::UnitY();
+}
+
+// The upper arm's half-thickness about A3 at `fraction` of GH → elbow (spec §3.1: t, the A3 ring
+// radius): in the section normal to A3, the distance from A3 to the first skin crossing in each
+// 5° sector, median-smoothed over three sectors, largest over the sectors. NaN when fewer than
+// 60 % of the sectors see skin (a hole or a crop across the arm).
+double halfThickness(const Mesh& arm, const Vector3d& centre, const Vector3d& axis) {
+  constexpr int kSectors = 72;
+  const Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+  std::array<double, kSectors> nearest;
+  nearest.fill(kNaN);
+  for (const Segment3& s : slicePlane(arm, centre, axis)) {
+    const double len = (s[1] - s[0]).norm();
+    const int steps = 1 + static_cast<int>(len / 1.0);
+    for (int k = 0; k <= steps; ++k) {
+      const Vector3d q = s[0] + (s[1] - s[0]) * (static_cast<double>(k) / steps) - centre;
+      const double r = q.norm();
+      if (r > 150.0) continue;
+      double a = std::atan2(q.dot(e2), q.dot(e1));
+      if (a < 0) a += 2.0 * std::numbers::pi;
+      const int b =
+          std::min(kSectors - 1, static_cast<int>(a / (2.0 * std::numbers::pi) * kSectors));
+      if (!(r >= nearest[static_cast<std::size_t>(b)])) nearest[static_cast<std::size_t>(b)] = r;
+    }
+  }
+  int seen = 0;
+  for (double r : nearest) seen += std::isfinite(r) ? 1 : 0;
+  if (seen < 0.6 * kSectors) return kNaN;
+  double largest = 0.0;
+  for (int b = 0; b < kSectors; ++b) {
+    const auto at = [&](int d) {
+      return nearest[static_cast<std::size_t>((b + d + kSectors) % kSectors)];
+    };
+    const double l = at(-1), c = at(0), r = at(1);
+    double m = kNaN;  // median of the finite ones among the three
+    if (std::isfinite(l) && std::isfinite(c) && std::isfinite(r))
+      m = std::max(std::min(l, c), std::min(std::max(l, c), r));
+    else if (std::isfinite(c))
+      m = std::isfinite(l) ? std::min(l, c) : std::isfinite(r) ? std::min(r, c) : c;
+    if (std::isfinite(m)) largest = std::max(largest, m);
+  }
+  return largest;
+}
+
+// The back plate and t (spec §3.1) for the parameter stage; a warning when the scan lacks them.
+void parameterMeasures(Work& w) {
+  const auto plate = backPlate(w);
+  if (!plate) {
+    w.result->warnings.push_back(
+        "back plate: the line A1 through P1 does not meet the back (the back is not in the "
+        "scan); exofit params needs it: scan the back behind the sternum");
+    return;
+  }
+  const Vector3d gh = w.landmarkW(LandmarkId::P4Prime), el = w.landmarkW(LandmarkId::P11);
+  const Vector3d a3 = (w.landmarkW(LandmarkId::P7) - gh).normalized();
+  const double d3 = (el - gh).norm();
+  const Mesh arm = subMesh(w.mesh, [&](const Vector3d& c) {
+    const double t = (c - gh).dot(a3);
+    return t > 0.15 * d3 && t < 0.85 * d3 && ((c - gh) - t * a3).norm() < 160.0;
+  });
+  ParameterMeasures m;
+  m.backPlateMm = w.scanFromWork * *plate;
+  m.ringFraction = w.options->ringFraction;
+  for (int k = 0; k <= 8; ++k) {
+    const double f = 0.3 + 0.05 * k;
+    const double r = halfThickness(arm, gh + f * d3 * a3, a3);
+    if (std::isfinite(r)) m.halfThicknessProfile.emplace_back(f, r);
+  }
+  const double atRing = halfThickness(arm, gh + m.ringFraction * d3 * a3, a3);
+  m.upperArmHalfThicknessMm = std::isfinite(atRing) ? atRing : halfThicknessAt(m, m.ringFraction);
+  if (!std::isfinite(atRing) && m.halfThicknessProfile.empty()) {
+    w.result->warnings.push_back(
+        "t: no complete upper-arm section between 30 % and 70 % of GH → elbow (a hole or a "
+        "crop across the upper arm); exofit params needs the upper-arm half-thickness");
+    return;
+  }
+  w.result->parameterMeasures = m;
+}
+
 }  // namespace
 
 Result<LandmarkDetection> detectLandmarks(const Mesh& scanMm, const LandmarkOptions& options,
@@ -841,6 +940,7 @@ Result<LandmarkDetection> detectLandmarks(const Mesh& scanMm, const LandmarkOpti
   if (Status s = wristCentre(w); !s) return std::unexpected(s.error());
   if (Status s = elbowFold(w); !s) return std::unexpected(s.error());
   buildAxes(w);
+  parameterMeasures(w);
   report("elbow and wrist (P7–P11)", 1.0);
 
   double minConf = 1.0;

@@ -11,8 +11,7 @@
 #include "exofit/io/landmark_overrides_json.h"
 #include "exofit/io/landmarks_json.h"
 #include "exofit/io/mesh_io.h"
-#include "exofit/landmarks/debug_images.h"
-#include "exofit/landmarks/detect_landmarks.h"
+#include "exofit/landmarks/landmark_stage.h"
 #include "exofit/pipeline/version.h"
 
 namespace exofit::cli {
@@ -72,14 +71,17 @@ int runLandmarks(const LandmarksCommandOptions& o) {
     overrides = *given;
   }
 
-  landmarks::LandmarkDiagnostics partial;
-  const Result<landmarks::LandmarkDetection> found =
-      landmarks::detectLandmarks(loaded->mesh, options, overrides, terminalProgress(), &partial);
-  if (!found) {
-    if (!o.debug.empty())
-      (void)landmarks::writeDebugImages(loaded->mesh, partial, std::nullopt, o.debug);
-    return reportError(withContext(found.error(), o.scan), o.common);
-  }
+  // io has scaled the scan to mm already (its unit found from the file or its size).
+  const landmarks::LandmarkStageOptions stage{.detection = options,
+                                              .unit = LengthUnit::Millimetre,
+                                              .overrides = overrides,
+                                              .pictures = o.debug.empty()
+                                                              ? landmarks::DebugPictures::None
+                                                              : landmarks::DebugPictures::Files,
+                                              .debugDir = o.debug};
+  const Result<landmarks::LandmarkStageOutput> found =
+      landmarks::runLandmarkStage(loaded->mesh, stage, terminalProgress());
+  if (!found) return reportError(withContext(found.error(), o.scan), o.common);
   const LandmarkResult& r = found->result;
   io::LandmarksDocument doc{.result = r,
                             .scanFile = o.scan,
@@ -88,10 +90,12 @@ int runLandmarks(const LandmarksCommandOptions& o) {
                             .scanUnitInferred = loaded->unitSource == io::UnitSource::Inferred,
                             .generator = fmt::format("exofit {}", pipeline::kVersion)};
   if (Status s = io::writeLandmarks(o.out, doc); !s) return reportError(s.error(), o.common);
-  if (!o.debug.empty())
-    if (Status s = landmarks::writeDebugImages(loaded->mesh, found->diagnostics, r, o.debug); !s)
-      return reportError(s.error(), o.common);
 
+  nlohmann::json measures = nullptr;
+  if (const auto& m = r.parameterMeasures)
+    measures = {{"back_plate_mm", vec(m->backPlateMm)},
+                {"ring_fraction", m->ringFraction},
+                {"upper_arm_half_thickness_mm", m->upperArmHalfThicknessMm}};
   if (o.common.json) {
     nlohmann::json lms = nlohmann::json::object();
     for (const auto& [id, l] : r.landmarks)
@@ -114,6 +118,7 @@ int runLandmarks(const LandmarksCommandOptions& o) {
                  {"GH", vec(r.joints.ghMm)},
                  {"elbow", vec(r.joints.elbowMm)},
                  {"wrist", vec(r.joints.wristMm)}}},
+               {"parameter_measures", measures},
                {"warnings", r.warnings}});
     return kExitOk;
   }
@@ -133,6 +138,11 @@ int runLandmarks(const LandmarksCommandOptions& o) {
   joint("GH", r.joints.ghMm);
   joint("elbow", r.joints.elbowMm);
   joint("wrist", r.joints.wristMm);
+  if (const auto& m = r.parameterMeasures) {
+    joint("plate", m->backPlateMm);
+    fmt::print("  upper-arm half-thickness t {:.1f} mm at {:.0f} % of GH → elbow\n",
+               m->upperArmHalfThicknessMm, 100.0 * m->ringFraction);
+  }
   for (const auto& w : r.warnings) fmt::print("  warning: {}\n", w);
   fmt::print("  written: {}{}\n", o.out,
              o.debug.empty() ? "" : fmt::format(" (pictures in {})", o.debug));

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // exofit params INPUT.json --out PARAMS.json: the per-user parameters of spec §3.1 from a
-// subject's landmarks (today: a ground-truth file) and a device configuration.
+// subject's landmarks (a LANDMARKS.json of exofit landmarks, or a ground-truth file) and a
+// device configuration.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <functional>
 #include <map>
 
@@ -10,6 +12,7 @@
 #include "commands.h"
 #include "exofit/io/device_json.h"
 #include "exofit/io/document_schema.h"
+#include "exofit/io/landmarks_json.h"
 #include "exofit/io/params_json.h"
 #include "exofit/io/truth_json.h"
 #include "exofit/kinematics/parameter_derivation.h"
@@ -27,7 +30,10 @@ struct ParamsOptions {
   CommonOptions common;
 };
 
-Result<ParameterInputs> inputsFromTruthFile(const std::string& path) {
+using InputLoader =
+    std::function<Result<ParameterInputs>(const std::string& path, const DeviceConfig& device)>;
+
+Result<ParameterInputs> inputsFromTruthFile(const std::string& path, const DeviceConfig&) {
   auto truth = io::readTruth(path);
   if (!truth) return std::unexpected(truth.error());
   auto inputs = parameterInputsFromTruth(*truth);
@@ -35,16 +41,26 @@ Result<ParameterInputs> inputsFromTruthFile(const std::string& path) {
   return inputs;
 }
 
-// Every document kind `exofit params` accepts, by its "schema" string. Issue 4's landmarks
-// file joins with one loader: {"exofit.landmarks", &inputsFromLandmarksFile}.
-const std::map<std::string, std::function<Result<ParameterInputs>(const std::string&)>>&
-inputLoaders() {
-  static const std::map<std::string, std::function<Result<ParameterInputs>(const std::string&)>>
-      loaders{{"exofit.truth", &inputsFromTruthFile}};
+// A LANDMARKS.json from exofit landmarks; t is taken at the device's A3 ring position.
+Result<ParameterInputs> inputsFromLandmarksFile(const std::string& path,
+                                                const DeviceConfig& device) {
+  auto doc = io::readLandmarks(path);
+  if (!doc) return std::unexpected(doc.error());
+  auto inputs =
+      parameterInputsFromLandmarks(doc->result, doc->scanSha256, device.ringPositionFraction);
+  if (!inputs) return std::unexpected(withContext(inputs.error(), path));
+  inputs->subjectId = std::filesystem::path(doc->scanFile).stem().string();
+  return inputs;
+}
+
+// Every document kind `exofit params` accepts, by its "schema" string.
+const std::map<std::string, InputLoader>& inputLoaders() {
+  static const std::map<std::string, InputLoader> loaders{
+      {"exofit.truth", &inputsFromTruthFile}, {"exofit.landmarks", &inputsFromLandmarksFile}};
   return loaders;
 }
 
-Result<ParameterInputs> loadInputs(const std::string& path) {
+Result<ParameterInputs> loadInputs(const std::string& path, const DeviceConfig& device) {
   auto schema = io::readDocumentSchema(path);
   if (!schema) return std::unexpected(schema.error());
   const auto& loaders = inputLoaders();
@@ -53,11 +69,9 @@ Result<ParameterInputs> loadInputs(const std::string& path) {
     std::string known;
     for (const auto& [name, fn] : loaders) known += (known.empty() ? "" : ", ") + name;
     return fail(ErrorCode::UnsupportedFormat,
-                fmt::format("{}: a '{}' document; exofit params reads {} (landmarks files "
-                            "arrive with the landmarks stage)",
-                            path, *schema, known));
+                fmt::format("{}: a '{}' document; exofit params reads {}", path, *schema, known));
   }
-  return loader->second(path);
+  return loader->second(path, device);
 }
 
 void printSummary(const SubjectParameters& p, const std::string& out) {
@@ -92,14 +106,14 @@ int runParams(const ParamsOptions& o) {
     if (other->empty()) continue;
     if (auto s = refuseToOverwriteInput(*other, o.out); !s) return reportError(s.error(), o.common);
   }
-  auto inputs = loadInputs(o.input);
-  if (!inputs) return reportError(inputs.error(), o.common);
   DeviceConfig device;
   if (!o.device.empty()) {
     auto read = io::readDeviceConfig(o.device);
     if (!read) return reportError(read.error(), o.common);
     device = *read;
   }
+  auto inputs = loadInputs(o.input, device);
+  if (!inputs) return reportError(inputs.error(), o.common);
   auto params = kinematics::computeSubjectParameters(*inputs, device);
   if (!params) return reportError(withContext(params.error(), o.input), o.common);
   params->exofitVersion = std::string(pipeline::kVersion);
@@ -123,17 +137,19 @@ void addParamsCommand(CLI::App& app, CommandRunner& runner) {
   CLI::App* cmd = app.add_subcommand(
       "params", "Derive the per-user parameters ([PM18] Tables 1-3) from a subject's landmarks");
   cmd->footer(
-      "Input: a ground-truth file (exofit.truth: joint centres SC/GH/elbow/wrist, axes A1-A5,\n"
-      "points_mm.back_plate, the upper-arm half-thickness t); landmarks files follow with the\n"
-      "landmarks stage. The device file (DEVICE.json, every field optional) sets the design\n"
+      "Input: a LANDMARKS.json written by exofit landmarks (joint centres, axes, body frame,\n"
+      "the back plate where A1 leaves the back and the upper-arm half-thickness t, taken at the\n"
+      "device's A3 ring position), or a ground-truth file (exofit.truth: joint centres\n"
+      "SC/GH/elbow/wrist, axes A1-A5, points_mm.back_plate, t). The device file (DEVICE.json, "
+      "every field optional) sets the design\n"
       "offsets y1 c2 h1 e1 a1 a2, the A3 ring (position along the arm, clearance), joint ranges\n"
       "and the scissors mechanism; without it the papers' values are used (docs/kinematics.md).\n"
       "Output: params.json (docs/params.schema.json): d1-d4 and t, every Table 1 length, the\n"
       "rest angles of the scan pose, absolute joint ranges and quality flags. Lengths mm, angles\n"
       "degrees. Geometry that breaks a rule of the method is flagged (!), not refused.\n"
       "Exit codes: 0 ok, 2 bad usage, 3 bad input, 4 could not write.\n"
-      "Example: exofit params subject.truth.json --device DEVICE.json --out params.json");
-  cmd->add_option("input", o->input, "Truth (or, later, landmarks) JSON file of the subject")
+      "Example: exofit params scan.landmarks.json --device DEVICE.json --out params.json");
+  cmd->add_option("input", o->input, "LANDMARKS.json (exofit landmarks) or truth JSON file")
       ->required();
   cmd->add_option("--device", o->device,
                   "Device configuration DEVICE.json (default: papers' values)");

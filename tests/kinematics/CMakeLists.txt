@@ -4,6 +4,7 @@ exofit_test(kinematics
     batch_fk_test.cpp
     forward_kinematics_test.cpp
     parameter_derivation_test.cpp
+    parameters_from_landmarks_test.cpp
     scissors_mechanism_test.cpp
     ../support/synthetic_subject.cpp
   DEPS exofit::kinematics)

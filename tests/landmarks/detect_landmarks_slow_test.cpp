@@ -7,6 +7,7 @@
 
 #include "exofit/core/transform.h"
 #include "exofit/landmarks/detect_landmarks.h"
+#include "exofit/landmarks/landmark_stage.h"
 #include "landmark_samples.h"
 
 namespace exofit {
@@ -61,6 +62,39 @@ TEST(DetectLandmarks, InvariantUnderRigidMotionAndScale) {
     EXPECT_LT(angleBetweenLines(back.axes.a3.direction, reference->result.axes.a3.direction),
               1.0 * kDeg);
   }
+}
+
+// The one-call stage a pipeline uses: a scan in metres (unit inferred) gives the result of the
+// same scan in mm, and the pictures come back as PNG bytes.
+TEST(LandmarkStage, MetresInferredAndPicturesInMemory) {
+  EXOFIT_REQUIRE_SAMPLE(s, "m_avg");
+  const auto reference = landmarks::detectLandmarks(s->mesh);
+  ASSERT_TRUE(reference) << reference.error().message;
+  Mesh metres = s->mesh;
+  metres.vertices /= 1000.0;
+  landmarks::LandmarkStageOptions o;
+  o.pictures = landmarks::DebugPictures::InMemory;
+  const auto staged = landmarks::runLandmarkStage(metres, o);
+  ASSERT_TRUE(staged) << staged.error().message;
+  EXPECT_EQ(staged->unit.unit, LengthUnit::Metre);
+  EXPECT_TRUE(staged->unit.inferred);
+  EXPECT_LT((staged->result.joints.ghMm - reference->result.joints.ghMm).norm(), 1e-6);
+  EXPECT_LT((staged->result.joints.elbowMm - reference->result.joints.elbowMm).norm(), 1e-6);
+  ASSERT_TRUE(staged->result.parameterMeasures);
+  ASSERT_EQ(staged->pictures.size(), 5u);
+  for (const landmarks::DebugPicture& p : staged->pictures) {
+    ASSERT_GT(p.png.size(), 8u) << p.name;
+    EXPECT_EQ(p.png[1], 'P') << p.name;
+    EXPECT_EQ(p.png[2], 'N') << p.name;
+    EXPECT_EQ(p.png[3], 'G') << p.name;
+    EXPECT_GT(p.width, 100) << p.name;
+  }
+  // A unit that makes the body 1000 times too small is refused, naming the cause.
+  o.unit = LengthUnit::Millimetre;
+  o.pictures = landmarks::DebugPictures::None;
+  const auto wrongUnit = landmarks::runLandmarkStage(metres, o);
+  ASSERT_FALSE(wrongUnit);
+  EXPECT_EQ(wrongUnit.error().code, ErrorCode::NotABody);
 }
 
 TEST(DetectLandmarks, OverrideReplacesLandmarkAndDownstreamFollows) {

@@ -11,7 +11,7 @@ namespace {
 TEST(DetectLandmarks, SphereIsNotABody) {
   const auto r = landmarks::detectLandmarks(test::uvSphere(250.0, 60, 120));
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().code, ErrorCode::NotABody);
+  EXPECT_EQ(r.error().code, ErrorCode::NotABody) << r.error().message;
 }
 
 TEST(DetectLandmarks, EmptyAndTinyMeshesAreNotABody) {

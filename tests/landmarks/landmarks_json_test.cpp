@@ -29,6 +29,11 @@ LandmarkResult sampleResult() {
   r.warnings = {"P1: low confidence"};
   r.options.p4 = P4Reading::Midpoint;
   r.options.l3 = L3Sense::TowardNeck;
+  r.options.ringFraction = 0.45;
+  r.parameterMeasures = ParameterMeasures{.backPlateMm = Eigen::Vector3d(11, -150, 1300),
+                                          .ringFraction = 0.45,
+                                          .upperArmHalfThicknessMm = 47.5,
+                                          .halfThicknessProfile = {{0.3, 50.0}, {0.7, 44.0}}};
   return r;
 }
 
@@ -53,6 +58,17 @@ TEST(LandmarksJson, RoundTrip) {
   EXPECT_EQ(r.status, DetectionStatus::LowConfidence);
   EXPECT_EQ(r.options.p4, P4Reading::Midpoint);
   EXPECT_EQ(r.options.l3, L3Sense::TowardNeck);
+  EXPECT_EQ(r.options.ringFraction, 0.45);
+  ASSERT_TRUE(r.parameterMeasures);
+  EXPECT_EQ(r.parameterMeasures->backPlateMm, doc.result.parameterMeasures->backPlateMm);
+  EXPECT_EQ(r.parameterMeasures->upperArmHalfThicknessMm, 47.5);
+  ASSERT_EQ(r.parameterMeasures->halfThicknessProfile.size(), 2u);
+  EXPECT_DOUBLE_EQ(halfThicknessAt(*r.parameterMeasures, 0.5), 47.0);
+  // Without the measures (the back not in the scan) the document still round-trips.
+  doc.result.parameterMeasures.reset();
+  const auto without = io::landmarksFromJson(io::landmarksToJson(doc));
+  ASSERT_TRUE(without) << without.error().message;
+  EXPECT_FALSE(without->result.parameterMeasures);
 }
 
 TEST(LandmarksJson, CorruptDocumentsNameTheField) {
@@ -71,6 +87,15 @@ TEST(LandmarksJson, CorruptDocumentsNameTheField) {
   ASSERT_FALSE(badName);
   EXPECT_EQ(badName.error().code, ErrorCode::SchemaMismatch);
   EXPECT_NE(badName.error().message.find("P12"), std::string::npos);
+  const auto badProfile =
+      replaced("\"half_thickness_profile\": [", "\"half_thickness_profile\": [[0.9, 1.0],");
+  ASSERT_FALSE(badProfile);
+  EXPECT_EQ(badProfile.error().code, ErrorCode::SchemaMismatch);
+  EXPECT_NE(badProfile.error().message.find("ascend"), std::string::npos);
+  const auto noT = replaced("\"upper_arm_half_thickness_mm\"", "\"t_mm\"");
+  ASSERT_FALSE(noT);
+  EXPECT_EQ(noT.error().code, ErrorCode::SchemaMismatch);
+  EXPECT_NE(noT.error().message.find("upper_arm_half_thickness_mm"), std::string::npos);
 }
 
 TEST(OverridesJson, RoundTripAndErrors) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli_runner.h"
+#include "exofit/io/landmarks_json.h"
 #include "exofit/io/params_json.h"
 #include "exofit/io/truth_json.h"
 #include "synthetic_subject.h"
@@ -133,6 +134,41 @@ TEST_F(CliKinematics, ParamsThenFkPutsTheWristWhereTheScanHasIt) {
     for (int i = 0; i < 3; ++i)
       EXPECT_NEAR(body[i].get<double>(), wrist[i], 1e-6) << sideName(side);
   }
+}
+
+TEST_F(CliKinematics, ParamsReadsALandmarksFile) {
+  test::SyntheticArm arm;
+  arm.side = Side::Left;
+  const SubjectTruth t = test::syntheticTruth(arm);
+  io::LandmarksDocument lm;
+  lm.result.frame = BodyFrame{t.bodyFromMesh, t.side, 0.9};
+  lm.result.joints = t.joints;
+  lm.result.axes = *t.axes;
+  lm.result.parameterMeasures = ParameterMeasures{.backPlateMm = t.pointsMm.at("back_plate"),
+                                                  .ringFraction = 0.5,
+                                                  .upperArmHalfThicknessMm = arm.tMm,
+                                                  .halfThicknessProfile = {}};
+  lm.scanFile = "subject_scan.ply";
+  lm.scanSha256 = std::string(64, 'a');
+  const fs::path landmarks = dir_ / "subject.landmarks.json";
+  ASSERT_TRUE(io::writeLandmarks(landmarks, lm));
+  const fs::path params = dir_ / "from_landmarks.params.json";
+  const CliResult p = run("params " + q(landmarks) + " --out " + q(params) + " --json");
+  ASSERT_EQ(p.exitCode, 0) << p.err << p.out;
+  EXPECT_NEAR(doc(p)["dimensions_mm"]["d2"].get<double>(), arm.d2Mm, 1e-6);
+  EXPECT_NEAR(doc(p)["dimensions_mm"]["d3"].get<double>(), arm.d3Mm, 1e-6);
+  EXPECT_NEAR(doc(p)["dimensions_mm"]["t"].get<double>(), arm.tMm, 1e-9);
+  const auto read = io::readParams(params);
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(read->inputKind, "landmarks");
+  EXPECT_EQ(read->sourceScanSha256, lm.scanSha256);
+  EXPECT_EQ(read->side, Side::Left);
+  // A landmarks file without the parameter measures is refused with the fix.
+  lm.result.parameterMeasures.reset();
+  ASSERT_TRUE(io::writeLandmarks(landmarks, lm));
+  const CliResult old = run("params " + q(landmarks) + " --out " + q(params));
+  EXPECT_EQ(old.exitCode, 3) << old.err;
+  EXPECT_NE(old.err.find("re-run exofit landmarks"), std::string::npos) << old.err;
 }
 
 TEST_F(CliKinematics, ParamsIsDeterministicAndHonoursTheDeviceFile) {

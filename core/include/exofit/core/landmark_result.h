@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "exofit/core/anatomy.h"
@@ -47,15 +48,16 @@ std::optional<SideRequest> parseSideRequest(std::string_view text);
 
 // How detection runs. Every choice the spec leaves open is a field here.
 struct LandmarkOptions {
-  SideRequest side = SideRequest::Auto;                  // the scanned arm, or auto
-  P4Reading p4 = P4Reading::Vertical;  // which reading of the P4 sentence (docs/accuracy.md)
-  L3Sense l3 = L3Sense::TowardShoulder;                  // sense of the 45° turn of L2
+  SideRequest side = SideRequest::Auto;  // the scanned arm, or auto
+  P4Reading p4 = P4Reading::Vertical;    // which reading of the P4 sentence (docs/accuracy.md)
+  L3Sense l3 = L3Sense::TowardShoulder;  // sense of the 45° turn of L2
   AxillaProjection axilla = AxillaProjection::Anterior;  // what the coronal silhouette shows
-  double sampleSpacingMm = 4.0;         // working resolution of the surface sample, mm
-  double silhouettePixelMm = 1.0;       // pixel size of the coronal projection, mm
-  double scDepthMm = 20.0;              // SC joint centre behind the P1 skin point along A1, mm
-  double bulgeScaleMm = 9.0;            // radius of the bony bulges looked for (SC, olecranon), mm
-  double minConfidence = 0.3;           // below this a landmark is reported as low confidence
+  double sampleSpacingMm = 4.0;    // working resolution of the surface sample, mm
+  double silhouettePixelMm = 1.0;  // pixel size of the coronal projection, mm
+  double scDepthMm = 20.0;         // SC joint centre behind the P1 skin point along A1, mm
+  double bulgeScaleMm = 9.0;       // radius of the bony bulges looked for (SC, olecranon), mm
+  double minConfidence = 0.3;      // below this a landmark is reported as low confidence
+  double ringFraction = 0.5;  // where t is reported: fraction of GH → elbow (spec §3.1, mid-arm)
   std::optional<BodyFrame> givenFrame = std::nullopt;  // a user frame: skips frame detection
 };
 
@@ -73,6 +75,19 @@ struct LandmarkQuality {
   std::string unit;         // "mm", "deg" or "" (a ratio)
 };
 
+// What the parameter stage needs from the scan besides joints and axes (spec §3.1).
+struct ParameterMeasures {
+  Eigen::Vector3d backPlateMm = Eigen::Vector3d::Zero();  // where A1 leaves the back, scan frame
+  double ringFraction = 0.5;             // b1 / d3 at which upperArmHalfThicknessMm was measured
+  double upperArmHalfThicknessMm = 0.0;  // t: farthest skin from A3 in the section normal to A3
+  // t along the upper arm: (fraction of GH → elbow, half-thickness mm), fractions ascending.
+  std::vector<std::pair<double, double>> halfThicknessProfile;
+};
+
+// t at `fraction` of GH → elbow, interpolated linearly in the profile (clamped to its ends);
+// the measured t when the profile is empty.
+double halfThicknessAt(const ParameterMeasures& m, double fraction);
+
 // Overall outcome of detection.
 enum class DetectionStatus {
   Ok,             // every landmark found with confidence ≥ minConfidence
@@ -89,6 +104,7 @@ struct LandmarkResult {
   AxisSet axes;                                        // A1–A5
   JointCentres joints;                                 // SC, GH (P4′), elbow (P11), wrist (P8)
   std::map<std::string, Eigen::Vector3d> auxiliaryMm;  // construction points (e.g. "P7_skin")
+  std::optional<ParameterMeasures> parameterMeasures;  // back plate and t (absent in old files)
   DetectionStatus status = DetectionStatus::Ok;
   double overallConfidence = 0.0;     // the smallest landmark confidence, times the frame's
   std::vector<std::string> warnings;  // one line each, naming the landmark and the reason

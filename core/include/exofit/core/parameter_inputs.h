@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // What the per-user parameter derivation needs from a subject (spec §3.1), whatever found it:
-// a ground-truth file today, detected landmarks (issue 4) later. Each source gets one
-// converter function producing this struct.
+// a ground-truth file or detected landmarks (issue 4). Each source gets one converter function
+// producing this struct.
 #pragma once
 
 #include <map>
@@ -10,6 +10,7 @@
 
 #include "exofit/core/anatomy.h"
 #include "exofit/core/error.h"
+#include "exofit/core/landmark_result.h"
 #include "exofit/core/quality_flag.h"
 #include "exofit/core/subject_truth.h"
 
@@ -34,5 +35,15 @@ struct ParameterInputs {
 // provenance["scan_sha256"] when present. Errors: MissingData naming what the truth lacks
 // (axes, back plate point, t).
 Result<ParameterInputs> parameterInputsFromTruth(const SubjectTruth& truth);
+
+// The inputs detected landmarks provide (exofit landmarks): joints, axes, the body frame, the
+// back plate and t from `result.parameterMeasures` (t interpolated at `ringFraction` of GH →
+// elbow, the device's b1 / d3), every landmark with its confidence, and one quality flag per
+// detection warning. `scanSha256` is the scan the landmarks were found on (may be empty).
+// Errors: MissingData when the result has no parameter measures (a file written before they
+// existed: re-run exofit landmarks), InvalidParameters for a ring fraction outside (0, 1).
+Result<ParameterInputs> parameterInputsFromLandmarks(const LandmarkResult& result,
+                                                     const std::string& scanSha256,
+                                                     double ringFraction = 0.5);
 
 }  // namespace exofit

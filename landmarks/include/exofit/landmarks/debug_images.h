@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "exofit/core/error.h"
 #include "exofit/core/landmark_result.h"
@@ -12,6 +14,24 @@
 #include "exofit/landmarks/detect_landmarks.h"
 
 namespace exofit::landmarks {
+
+// One debug picture, encoded.
+struct DebugPicture {
+  std::string name;                // file name, e.g. "coronal.png"
+  int width = 0, height = 0;       // pixels
+  std::vector<unsigned char> png;  // the PNG file's bytes
+};
+
+// The pictures writeDebugImages writes, in memory (same names, same rules). Errors:
+// OutputWriteFailed (PNG encoding).
+Result<std::vector<DebugPicture>> renderDebugImages(const Mesh& scanMm,
+                                                    const LandmarkDiagnostics& diagnostics,
+                                                    const std::optional<LandmarkResult>& result);
+
+// Writes each picture into `dir` (created if missing) atomically under its name. Errors:
+// OutputWriteFailed.
+Status writeDebugPictures(const std::vector<DebugPicture>& pictures,
+                          const std::filesystem::path& dir);
 
 // Writes into `dir` (created if missing), each atomically:
 //   coronal.png    the coronal silhouette, its contour, L1–L3 and P2–P4, P4′ ([PM18] Fig. 5b)
