@@ -525,7 +525,7 @@ Status wristCentre(Work& w) {
   });
   const Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
   struct Section {
-    double t, area;
+    double t, girth;  // girth: perimeter of the section's convex hull, mm
     Vector3d centre;
   };
   std::vector<Section> sections;
@@ -547,20 +547,21 @@ Status wristCentre(Work& w) {
     }
     if (pts.size() < 12) continue;
     const std::vector<Vector2d> hull = convexHull2(pts);
-    double area = 0.0;
+    double area = 0.0, girth = 0.0;
     Vector2d centroid = Vector2d::Zero();
     for (std::size_t i = 0; i < hull.size(); ++i) {
       const Vector2d& p = hull[i];
       const Vector2d& q = hull[(i + 1) % hull.size()];
       const double cr = p.x() * q.y() - q.x() * p.y();
       area += cr;
+      girth += (q - p).norm();
       centroid += cr * (p + q);
     }
     if (std::abs(area) < 200.0) continue;
     centroid /= 3.0 * area;
     area = 0.5 * std::abs(area);
     if (centroid.norm() > 40.0) continue;
-    sections.push_back({t, area, c + centroid.x() * e1 + centroid.y() * e2});
+    sections.push_back({t, girth, c + centroid.x() * e1 + centroid.y() * e2});
   }
   Vector3d p8;
   double depthRatio = 0.0;
@@ -571,25 +572,27 @@ Status wristCentre(Work& w) {
       return fail(
           ErrorCode::LandmarkNotFound,
           "P8: too few forearm sections near the wrist (forearm cropped, or a large hole?)");
-    // Smallest area over a 3-section running mean; the hand beyond it is wider.
+    // The wrist is where the limb's girth is smallest (the anthropometric wrist circumference,
+    // ISO 7250-1): smallest hull perimeter over a 3-section running mean. The girth, unlike the
+    // area, does not fall again over the flat palm and fingers, whose sections are wide but thin.
     std::size_t bestK = 0;
-    double bestA = 1e18;
+    double bestG = 1e18;
     for (std::size_t k = 1; k + 1 < sections.size(); ++k) {
-      const double a = (sections[k - 1].area + sections[k].area + sections[k + 1].area) / 3.0;
-      if (a < bestA) {
-        bestA = a;
+      const double g = (sections[k - 1].girth + sections[k].girth + sections[k + 1].girth) / 3.0;
+      if (g < bestG) {
+        bestG = g;
         bestK = k;
       }
     }
     double beyond = 0.0;
     for (std::size_t k = bestK; k < sections.size(); ++k)
-      beyond = std::max(beyond, sections[k].area);
-    depthRatio = beyond / std::max(bestA, 1.0) - 1.0;
+      beyond = std::max(beyond, sections[k].girth);
+    depthRatio = beyond / std::max(bestG, 1.0) - 1.0;
     p8 = sections[bestK].centre;
   }
-  w.put(
-      LandmarkId::P8, p8,
-      {clamp01(depthRatio / 0.3), "section area rise from the wrist to the hand", depthRatio, ""});
+  w.put(LandmarkId::P8, p8,
+        {clamp01(depthRatio / 0.15), "section girth rise from the wrist to the hand", depthRatio,
+         ""});
   return {};
 }
 
