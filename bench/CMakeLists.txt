@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Benchmarks print figures; docs/performance.md records them with the command that reproduces them.
 find_package(assimp REQUIRED)
+find_package(benchmark REQUIRED)
 
 # io: read + validate a 1 M-triangle binary STL and binary PLY, one fresh process per measurement.
 add_executable(exofit_bench_io io_read_bench.cpp)
@@ -30,8 +31,14 @@ target_link_libraries(exofit_landmark_accuracy PRIVATE exofit::landmarks exofit:
                                                        fmt::fmt)
 exofit_apply_warnings(exofit_landmark_accuracy)
 
+# mannequin: MakeHuman bodies (skips without the shared data).
+add_executable(makehuman_bench makehuman_bench.cpp)
+target_link_libraries(makehuman_bench PRIVATE exofit::mannequin benchmark::benchmark)
+target_compile_definitions(makehuman_bench PRIVATE
+                           EXOFIT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+exofit_apply_warnings(makehuman_bench)
+
 # Forward-kinematics throughput (docs/performance.md, "Kinematics").
-find_package(benchmark REQUIRED)
 add_executable(exofit_bench_kinematics kinematics_bench.cpp)
 target_link_libraries(exofit_bench_kinematics PRIVATE exofit::kinematics benchmark::benchmark)
 exofit_apply_warnings(exofit_bench_kinematics)

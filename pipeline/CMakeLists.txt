@@ -15,6 +15,7 @@ add_executable(exofit
   cli/cmd_inspect.cpp
   cli/cmd_landmarks.cpp
   cli/cmd_simulate_scan.cpp
+  cli/cmd_subject.cpp
   cli/cmd_fk.cpp
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp

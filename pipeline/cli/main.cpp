@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
        {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addSimulateScanCommand,
-        &cli::addParamsCommand, &cli::addFkCommand, &cli::addSsmCommand})
+        &cli::addSubjectCommand, &cli::addParamsCommand, &cli::addFkCommand,
+        &cli::addSsmCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
