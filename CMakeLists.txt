@@ -38,6 +38,7 @@ add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(io)
 add_subdirectory(cadgen)
+add_subdirectory(landmarks)
 add_subdirectory(mannequin)
 add_subdirectory(pipeline)
 

@@ -14,6 +14,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 exofit_module(io
   SOURCES
     src/assimp_import.cpp
+    src/body_frame_json.cpp
     src/device_json.cpp
     src/document_schema.cpp
     src/file_access.cpp
@@ -21,6 +22,8 @@ exofit_module(io
     src/format_checks.cpp
     src/gltf_checks.cpp
     src/json_support.cpp
+    src/landmark_overrides_json.cpp
+    src/landmarks_json.cpp
     src/mesh_io.cpp
     src/mesh_writers.cpp
     src/off_format.cpp
