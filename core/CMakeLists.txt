@@ -5,6 +5,7 @@ exofit_module(core
     src/anatomy.cpp
     src/atomic_file.cpp
     src/error.cpp
+    src/marker_trajectories.cpp
     src/mesh.cpp
     src/mesh_validation.cpp
     src/progress.cpp

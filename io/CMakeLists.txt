@@ -15,6 +15,7 @@ exofit_module(io
     src/file_access.cpp
     src/json_support.cpp
     src/mesh_io.cpp
+    src/mocap_c3d.cpp src/mocap_io.cpp src/mocap_text.cpp src/mocap_trc.cpp src/mocap_vicon_csv.cpp
     src/point_cloud_io.cpp
     src/truth_json.cpp
   PUBLIC_DEPS exofit::core
