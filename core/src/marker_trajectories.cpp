@@ -40,8 +40,8 @@ Result<Eigen::Index> findMarker(const MarkerTrajectories& t, std::string_view na
     if (equalsIgnoringCase(withoutPrefix(t.labels[i]), withoutPrefix(name))) matches.push_back(i);
   if (matches.size() == 1) return static_cast<Eigen::Index>(matches.front());
   if (matches.empty())
-    return fail(ErrorCode::MissingData, fmt::format("no marker named '{}'; the file has: {}", name,
-                                                    labelList(t.labels)));
+    return fail(ErrorCode::MissingData,
+                fmt::format("no marker named '{}'; the file has: {}", name, labelList(t.labels)));
   std::string which;
   for (size_t i : matches) which += (which.empty() ? "" : ", ") + t.labels[i];
   return fail(ErrorCode::InvalidArgument,

@@ -33,7 +33,9 @@ class Words {
  public:
   Words(std::string_view bytes, Processor p) : bytes_(bytes), processor_(p) {}
 
-  bool has(size_t offset, size_t n) const { return offset <= bytes_.size() && n <= bytes_.size() - offset; }
+  bool has(size_t offset, size_t n) const {
+    return offset <= bytes_.size() && n <= bytes_.size() - offset;
+  }
   uint8_t u8(size_t o) const { return static_cast<uint8_t>(bytes_[o]); }
   int8_t i8(size_t o) const { return static_cast<int8_t>(bytes_[o]); }
   uint16_t u16(size_t o) const {
@@ -112,9 +114,9 @@ Result<Parameters> readParameters(const Words& w, std::string_view bytes, size_t
   std::vector<std::pair<int, std::pair<std::string, Parameter>>> pending;
   size_t at = start + 4;
   auto truncated = [&](std::string_view what) {
-    return fail(ErrorCode::TruncatedFile,
-                fmt::format("{}: the C3D parameter section ends inside {} at byte {}", source,
-                            what, at));
+    return fail(
+        ErrorCode::TruncatedFile,
+        fmt::format("{}: the C3D parameter section ends inside {} at byte {}", source, what, at));
   };
   for (int records = 0;; ++records) {
     if (records > 100000)
@@ -159,7 +161,8 @@ Result<Parameters> readParameters(const Words& w, std::string_view bytes, size_t
   }
   for (auto& [id, entry] : pending) {
     const auto group = groups.find(id);
-    const std::string groupName = group == groups.end() ? fmt::format("GROUP{}", id) : group->second;
+    const std::string groupName =
+        group == groups.end() ? fmt::format("GROUP{}", id) : group->second;
     params[groupName + ":" + entry.first] = entry.second;
   }
   return params;
@@ -226,8 +229,8 @@ std::pair<long, long> frameRange(const Words& w, const Parameters& params) {
   if (start && end && start->type == 2 && end->type == 2 && start->count() >= 2 &&
       end->count() >= 2) {
     auto field = [&](const Parameter& p) {
-      return static_cast<long>(w.u16(p.dataOffset)) |
-             static_cast<long>(w.u16(p.dataOffset + 2)) << 16;
+      return static_cast<long>(w.u16(p.dataOffset)) | static_cast<long>(w.u16(p.dataOffset + 2))
+                                                          << 16;
     };
     const long trialFirst = field(*start), trialLast = field(*end);
     if (last == 65535 && trialLast > last) {
@@ -243,14 +246,14 @@ std::pair<long, long> frameRange(const Words& w, const Parameters& params) {
 Result<LoadedMocap> parseC3d(std::string_view bytes, std::string_view source,
                              const MocapReadOptions& options) {
   if (bytes.size() < kBlock)
-    return fail(ErrorCode::TruncatedFile,
-                fmt::format("{}: {} bytes, shorter than the 512-byte C3D header", source,
-                            bytes.size()));
+    return fail(
+        ErrorCode::TruncatedFile,
+        fmt::format("{}: {} bytes, shorter than the 512-byte C3D header", source, bytes.size()));
   const uint8_t parameterBlock = static_cast<uint8_t>(bytes[0]);
   if (static_cast<uint8_t>(bytes[1]) != kKey)
     return fail(ErrorCode::UnsupportedFormat,
-                fmt::format("{}: not a C3D file (byte 2 is 0x{:02x}, a C3D file has 0x50)",
-                            source, static_cast<uint8_t>(bytes[1])));
+                fmt::format("{}: not a C3D file (byte 2 is 0x{:02x}, a C3D file has 0x50)", source,
+                            static_cast<uint8_t>(bytes[1])));
   if (parameterBlock == 0)
     return fail(ErrorCode::MalformedFile,
                 fmt::format("{}: the C3D header names parameter block 0", source));
@@ -278,9 +281,9 @@ Result<LoadedMocap> parseC3d(std::string_view bytes, std::string_view source,
   info.analogChannelsPerFrame = analogWords;
   const double scale = number(w, *params, "POINT:SCALE").value_or(w.f32(12));
   if (!std::isfinite(scale) || scale == 0.0)
-    return fail(ErrorCode::MalformedFile,
-                fmt::format("{}: C3D point scale is {} (must be finite and non-zero)", source,
-                            scale));
+    return fail(
+        ErrorCode::MalformedFile,
+        fmt::format("{}: C3D point scale is {} (must be finite and non-zero)", source, scale));
   const bool floats = scale < 0.0;
   info.pointScale = scale;
   info.encoding = fmt::format("{}-{}", processorName(processor), floats ? "float" : "integer");
@@ -293,7 +296,8 @@ Result<LoadedMocap> parseC3d(std::string_view bytes, std::string_view source,
   const double toMm = millimetresPer(*unit);
 
   long dataBlock = w.u16(16);
-  if (dataBlock < 1) dataBlock = static_cast<long>(number(w, *params, "POINT:DATA_START").value_or(0));
+  if (dataBlock < 1)
+    dataBlock = static_cast<long>(number(w, *params, "POINT:DATA_START").value_or(0));
   if (dataBlock < 1 || static_cast<size_t>(dataBlock) <= parameterBlock)
     return fail(ErrorCode::MalformedFile,
                 fmt::format("{}: the C3D data start block is {} (must follow the parameters at "

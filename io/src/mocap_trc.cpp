@@ -31,14 +31,14 @@ Result<LoadedMocap> parseTrc(std::string_view text, std::string_view source,
                              const MocapReadOptions& options) {
   const std::vector<TextLine> lines = detail::splitLines(text);
   if (lines.empty() || !lines[0].text.starts_with("PathFileType"))
-    return fail(ErrorCode::UnsupportedFormat,
-                fmt::format("{}: not a TRC file (the first line must start with PathFileType)",
-                            source));
+    return fail(
+        ErrorCode::UnsupportedFormat,
+        fmt::format("{}: not a TRC file (the first line must start with PathFileType)", source));
   const char delimiter = lines[0].text.find('\t') != std::string_view::npos ? '\t' : ',';
   if (lines.size() < 5)
-    return fail(ErrorCode::TruncatedFile,
-                fmt::format("{}: the TRC header needs 5 lines, the file has {}", source,
-                            lines.size()));
+    return fail(
+        ErrorCode::TruncatedFile,
+        fmt::format("{}: the TRC header needs 5 lines, the file has {}", source, lines.size()));
 
   // Lines 2–3: header keys and values.
   std::vector<std::string_view> keys = splitCells(lines[1].text, delimiter);
@@ -80,9 +80,10 @@ Result<LoadedMocap> parseTrc(std::string_view text, std::string_view source,
   for (size_t i = 2; i < labelCells.size(); ++i) {
     if (labelCells[i].empty()) continue;
     if ((i - 2) % 3 != 0)
-      return std::unexpected(malformed(
-          source, 4, fmt::format("marker label '{}' is in column {}, not on a multiple of three",
-                                 labelCells[i], i + 1)));
+      return std::unexpected(
+          malformed(source, 4,
+                    fmt::format("marker label '{}' is in column {}, not on a multiple of three",
+                                labelCells[i], i + 1)));
     t.labels.emplace_back(labelCells[i]);
   }
   if (t.labels.empty())
@@ -90,8 +91,8 @@ Result<LoadedMocap> parseTrc(std::string_view text, std::string_view source,
   const size_t markers = t.labels.size();
   if (const auto declaredMarkers = headerNumber("NumMarkers");
       declaredMarkers && static_cast<size_t>(*declaredMarkers) != markers)
-    info.warnings.push_back(fmt::format("the header declares {} markers, line 4 names {}",
-                                        *declaredMarkers, markers));
+    info.warnings.push_back(
+        fmt::format("the header declares {} markers, line 4 names {}", *declaredMarkers, markers));
   t.frameRateHz = headerNumber("DataRate").value_or(0.0);
 
   // Rows.
@@ -117,14 +118,14 @@ Result<LoadedMocap> parseTrc(std::string_view text, std::string_view source,
     }
     for (size_t c = width; c < cells.size(); ++c)
       if (!cells[c].empty())
-        return std::unexpected(malformed(
-            source, line.number,
-            fmt::format("{} columns, but line 4 names {} markers ({} columns)", cells.size(),
-                        markers, width)));
+        return std::unexpected(
+            malformed(source, line.number,
+                      fmt::format("{} columns, but line 4 names {} markers ({} columns)",
+                                  cells.size(), markers, width)));
     const std::optional<double> frame = parseNumber(cells[0]);
     if (!frame || !std::isfinite(*frame))
-      return std::unexpected(
-          malformed(source, line.number, fmt::format("frame number '{}' is not a number", cells[0])));
+      return std::unexpected(malformed(source, line.number,
+                                       fmt::format("frame number '{}' is not a number", cells[0])));
     frameNumbers.push_back(static_cast<long>(*frame));
     for (size_t c = 2; c < width; ++c) {
       if (cells[c].empty()) {
@@ -134,8 +135,7 @@ Result<LoadedMocap> parseTrc(std::string_view text, std::string_view source,
       const std::optional<double> v = parseNumber(cells[c]);
       if (!v)
         return std::unexpected(malformed(
-            source, line.number,
-            fmt::format("column {} ('{}') is not a number", c + 1, cells[c])));
+            source, line.number, fmt::format("column {} ('{}') is not a number", c + 1, cells[c])));
       values3.push_back(*v * toMm);
     }
   }

@@ -40,7 +40,8 @@ Result<LoadedMocap> parseViconCsv(std::string_view text, std::string_view source
                                   const MocapReadOptions& options) {
   const std::vector<TextLine> lines = detail::splitLines(text);
   size_t first = 0;
-  while (first < lines.size() && lines[first].text.find_first_not_of(" ,") == std::string_view::npos)
+  while (first < lines.size() &&
+         lines[first].text.find_first_not_of(" ,") == std::string_view::npos)
     ++first;
   if (first == lines.size() || !isSectionTitle(splitCells(lines[first].text, ',')[0]))
     return fail(ErrorCode::UnsupportedFormat,
@@ -75,10 +76,10 @@ Result<LoadedMocap> parseViconCsv(std::string_view text, std::string_view source
   for (size_t i = 2; i < labels.size(); ++i) {
     if (labels[i].empty()) continue;
     if ((i - 2) % 3 != 0)
-      return std::unexpected(malformed(
-          source, labelLine.number,
-          fmt::format("marker label '{}' is in column {}, not on a multiple of three", labels[i],
-                      i + 1)));
+      return std::unexpected(
+          malformed(source, labelLine.number,
+                    fmt::format("marker label '{}' is in column {}, not on a multiple of three",
+                                labels[i], i + 1)));
     t.labels.emplace_back(labels[i]);
   }
   if (t.labels.empty())
@@ -137,14 +138,14 @@ Result<LoadedMocap> parseViconCsv(std::string_view text, std::string_view source
     }
     for (size_t c = width; c < cells.size(); ++c)
       if (!cells[c].empty())
-        return std::unexpected(malformed(
-            source, line.number,
-            fmt::format("{} columns, but the label line names {} markers ({} columns)",
-                        cells.size(), markers, width)));
+        return std::unexpected(
+            malformed(source, line.number,
+                      fmt::format("{} columns, but the label line names {} markers ({} columns)",
+                                  cells.size(), markers, width)));
     const std::optional<double> frame = parseNumber(cells[0]);
     if (!frame || !std::isfinite(*frame))
-      return std::unexpected(malformed(
-          source, line.number, fmt::format("frame number '{}' is not a number", cells[0])));
+      return std::unexpected(malformed(source, line.number,
+                                       fmt::format("frame number '{}' is not a number", cells[0])));
     frameNumbers.push_back(static_cast<long>(*frame));
     for (size_t c = 2; c < width; ++c) {
       if (cells[c].empty()) {
@@ -153,9 +154,8 @@ Result<LoadedMocap> parseViconCsv(std::string_view text, std::string_view source
       }
       const std::optional<double> v = parseNumber(cells[c]);
       if (!v)
-        return std::unexpected(
-            malformed(source, line.number,
-                      fmt::format("column {} ('{}') is not a number", c + 1, cells[c])));
+        return std::unexpected(malformed(
+            source, line.number, fmt::format("column {} ('{}') is not a number", c + 1, cells[c])));
       values.push_back(*v * toMm[c - 2]);
     }
   }

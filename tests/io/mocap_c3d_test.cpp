@@ -45,7 +45,8 @@ void skipWithoutData() {
 TEST(MocapC3d, DecodesEveryProcessorAndStorage) {
   for (C3dProcessor p : {C3dProcessor::Intel, C3dProcessor::Dec, C3dProcessor::Mips})
     for (bool floats : {true, false}) {
-      SCOPED_TRACE(testing::Message() << "processor " << static_cast<int>(p) << " float " << floats);
+      SCOPED_TRACE(testing::Message()
+                   << "processor " << static_cast<int>(p) << " float " << floats);
       const C3dSpec spec = twoMarkers(p, floats);
       Result<LoadedMocap> m = parse(writeC3d(spec));
       ASSERT_TRUE(m) << m.error().message;
@@ -67,9 +68,10 @@ TEST(MocapC3d, DecodesEveryProcessorAndStorage) {
             EXPECT_NEAR(t.position(f, mk)[k], want[static_cast<size_t>(k)], tolerance);
         }
       EXPECT_EQ(m->info.missingSamples, 1);
-      EXPECT_EQ(m->info.encoding,
-                std::string(p == C3dProcessor::Intel ? "intel" : p == C3dProcessor::Dec ? "dec" : "mips") +
-                    (floats ? "-float" : "-integer"));
+      EXPECT_EQ(m->info.encoding, std::string(p == C3dProcessor::Intel ? "intel"
+                                              : p == C3dProcessor::Dec ? "dec"
+                                                                       : "mips") +
+                                      (floats ? "-float" : "-integer"));
     }
 }
 

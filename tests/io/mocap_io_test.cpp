@@ -21,7 +21,8 @@ TEST(MocapIo, ChoosesTheReaderByExtensionOrContent) {
   EXPECT_FALSE(mocapFormatFromPath("d.txt"));
   const fs::path dir = fs::temp_directory_path() / "exofit_mocap_io_test";
   fs::create_directories(dir);
-  ASSERT_TRUE(writeFileAtomically(dir / "noext", "Trajectories\n100\n,,A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,2,3\n"));
+  ASSERT_TRUE(writeFileAtomically(
+      dir / "noext", "Trajectories\n100\n,,A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n1,0,1,2,3\n"));
   Result<LoadedMocap> m = readMocap(dir / "noext");
   ASSERT_TRUE(m) << m.error().message;
   EXPECT_EQ(m->info.format, MocapFormat::ViconCsv);

@@ -14,7 +14,8 @@ const fs::path kData = fs::path(EXOFIT_SHARED_DATA_DIR);
 
 const std::string kGood =
     "PathFileType\t4\t(X/Y/Z)\tgood.trc\n"
-    "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n"
+    "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumF"
+    "rames\n"
     "100\t100\t3\t2\tmm\t100\t1\t3\n"
     "Frame#\tTime\tA\t\t\tB\t\t\n"
     "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"

@@ -18,13 +18,13 @@ enum class C3dProcessor { Intel = 84, Dec = 85, Mips = 86 };
 
 struct C3dSpec {
   C3dProcessor processor = C3dProcessor::Intel;
-  bool floats = true;              // float storage (negative scale) or int16 × scale
-  double scale = 0.1;              // |POINT:SCALE|
-  std::string units = "mm";        // POINT:UNITS
-  double rate = 100.0;             // POINT:RATE
+  bool floats = true;        // float storage (negative scale) or int16 × scale
+  double scale = 0.1;        // |POINT:SCALE|
+  std::string units = "mm";  // POINT:UNITS
+  double rate = 100.0;       // POINT:RATE
   int firstFrame = 1;
-  int declaredFrames = -1;         // −1: the number of frames given
-  int analogWordsPerFrame = 0;     // zero-filled analog samples after each frame's points
+  int declaredFrames = -1;      // −1: the number of frames given
+  int analogWordsPerFrame = 0;  // zero-filled analog samples after each frame's points
   std::vector<std::string> labels;
   // frames × points × 3, NaN = invalid point (residual −1)
   std::vector<std::vector<std::array<double, 3>>> frames;
@@ -106,8 +106,9 @@ inline std::string writeC3d(const C3dSpec& s) {
   };
   auto text = [&](const std::string& name, int id, const std::vector<std::string>& values,
                   int width) {
-    header(name, id, -1, values.size() == 1 ? std::vector<int>{width}
-                                            : std::vector<int>{width, static_cast<int>(values.size())});
+    header(name, id, -1,
+           values.size() == 1 ? std::vector<int>{width}
+                              : std::vector<int>{width, static_cast<int>(values.size())});
     for (const std::string& v : values) par.bytes += (v + std::string(width, ' ')).substr(0, width);
     par.u8(0);
   };

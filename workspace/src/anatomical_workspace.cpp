@@ -135,9 +135,8 @@ Result<Rigid3> plateFrame(std::span<const Eigen::Vector3d> m, const PlateDefinit
     if (!r) return std::unexpected(r.error());
     rotation = *r;
   } else if (m.size() == 1) {
-    Result<Eigen::Matrix3d> r = bodyFromLabRotation(Eigen::Vector3d::UnitX(),
-                                                    Eigen::Vector3d::UnitY(), plate.labX,
-                                                    plate.labY);
+    Result<Eigen::Matrix3d> r = bodyFromLabRotation(
+        Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), plate.labX, plate.labY);
     if (!r) return std::unexpected(r.error());
     rotation = *r;
   } else {
@@ -208,7 +207,8 @@ Result<AnatomicalCloud> computeAnatomicalCloud(const MarkerTrajectories& t,
     }
     if (bracelet.size() == 4 && diagonals == 1) ++out.framesOneDiagonal;
     if (bracelet.size() == 4 && diagonals == 2) {
-      const double gap = (midpoint(bracelet[0], bracelet[2]) - midpoint(bracelet[1], bracelet[3])).norm();
+      const double gap =
+          (midpoint(bracelet[0], bracelet[2]) - midpoint(bracelet[1], bracelet[3])).norm();
       gapSum += gap;
       ++gapCount;
       out.diagonalGapMaxMm = std::max(out.diagonalGapMaxMm, gap);
@@ -259,30 +259,33 @@ std::span<const MarkerSetPreset> markerSetPresets() {
                  "Seth et al. 2019 thoracoscapular TRC: ISB thorax triangle (IJ; mid PX-T8 to mid "
                  "IJ-C7); the elbow centre is the tracked point (the data have no wrist marker)",
                  {triangle("ij", "centpxt8", "centijc7"), {{"centelbow"}}, Side::Right}});
-    p.push_back({"pyomeca-irsst-right",
-                 "pyomeca IRSST shoulder set: thorax triangle STER (IJ), T10 to T1; wrist "
-                 "'bracelet' STYLr, STYLr_up, STYLu, WRIST (diagonals STYLr-STYLu, "
-                 "STYLr_up-WRIST)",
-                 {triangle("STER", "T10", "T1"), {{"STYLr", "STYLr_up", "STYLu", "WRIST"}},
-                  Side::Right}});
+    p.push_back(
+        {"pyomeca-irsst-right",
+         "pyomeca IRSST shoulder set: thorax triangle STER (IJ), T10 to T1; wrist "
+         "'bracelet' STYLr, STYLr_up, STYLu, WRIST (diagonals STYLr-STYLu, "
+         "STYLr_up-WRIST)",
+         {triangle("STER", "T10", "T1"), {{"STYLr", "STYLr_up", "STYLu", "WRIST"}}, Side::Right}});
     p.push_back({"plug-in-gait-right",
                  "Plug-in Gait upper body: thorax triangle CLAV (IJ), T10 to C7; wrist bar "
                  "RWRA-RWRB (one diagonal, the wrist centre)",
                  {triangle("CLAV", "T10", "C7"), {{"RWRA", "RWRB"}}, Side::Right}});
-    p.push_back({"plug-in-gait-left", "Plug-in Gait upper body, left wrist bar LWRA-LWRB",
+    p.push_back({"plug-in-gait-left",
+                 "Plug-in Gait upper body, left wrist bar LWRA-LWRB",
                  {triangle("CLAV", "T10", "C7"), {{"LWRA", "LWRB"}}, Side::Left}});
     p.push_back({"qualisys-right",
                  "Qualisys sports marker set: thorax triangle SNJ (IJ), TV8 to CV7; radial "
                  "styloid and ulnar head R_RSP-R_UHE (one diagonal, the wrist centre)",
                  {triangle("SNJ", "TV8", "CV7"), {{"R_RSP", "R_UHE"}}, Side::Right}});
-    p.push_back({"qualisys-left", "Qualisys sports marker set, left wrist L_RSP-L_UHE",
+    p.push_back({"qualisys-left",
+                 "Qualisys sports marker set, left wrist L_RSP-L_UHE",
                  {triangle("SNJ", "TV8", "CV7"), {{"L_RSP", "L_UHE"}}, Side::Left}});
     p.push_back({"ue-adl-right",
                  "UE-ADL database (seated, lab axes follow the body): origin on the sternum "
                  "marker STRN, lab axes; the 4-marker forearm cluster RLAR1-4 as the bracelet "
                  "(diagonals 1-3 and 2-4, measured on the static trials)",
                  {sternum, {{"RLAR1", "RLAR2", "RLAR3", "RLAR4"}}, Side::Right}});
-    p.push_back({"ue-adl-left", "UE-ADL database, left forearm cluster LLAR1-4",
+    p.push_back({"ue-adl-left",
+                 "UE-ADL database, left forearm cluster LLAR1-4",
                  {sternum, {{"LLAR1", "LLAR2", "LLAR3", "LLAR4"}}, Side::Left}});
     return p;
   }();

@@ -108,7 +108,8 @@ HullTopology analyzeSurface(const Faces& faces) {
   std::vector<std::pair<uint64_t, int>> half(static_cast<size_t>(3 * nf));
   for (int f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
-      const uint64_t a = static_cast<uint32_t>(faces(f, k)), b = static_cast<uint32_t>(faces(f, (k + 1) % 3));
+      const uint64_t a = static_cast<uint32_t>(faces(f, k)),
+                     b = static_cast<uint32_t>(faces(f, (k + 1) % 3));
       half[static_cast<size_t>(3 * f + k)] = {std::min(a, b) << 32 | std::max(a, b), 3 * f + k};
     }
   std::sort(half.begin(), half.end());

@@ -53,10 +53,14 @@ void collectCrossings(const Mesh& mesh, int8_t solid, const Grid& g,
     if (area2 == 0.0) continue;  // vertical face: no column crosses it transversally
     const int orientation = area2 > 0.0 ? 1 : -1;
     const int8_t delta = area2 > 0.0 ? -1 : 1;  // normal up: leaving
-    const long i0 = std::max(0L, static_cast<long>(std::ceil((std::min({a.x(), b.x(), c.x()}) - g.x0) / g.h)));
-    const long i1 = std::min(g.nx - 1, static_cast<long>(std::floor((std::max({a.x(), b.x(), c.x()}) - g.x0) / g.h)));
-    const long j0 = std::max(0L, static_cast<long>(std::ceil((std::min({a.y(), b.y(), c.y()}) - g.y0) / g.h)));
-    const long j1 = std::min(g.ny - 1, static_cast<long>(std::floor((std::max({a.y(), b.y(), c.y()}) - g.y0) / g.h)));
+    const long i0 =
+        std::max(0L, static_cast<long>(std::ceil((std::min({a.x(), b.x(), c.x()}) - g.x0) / g.h)));
+    const long i1 = std::min(
+        g.nx - 1, static_cast<long>(std::floor((std::max({a.x(), b.x(), c.x()}) - g.x0) / g.h)));
+    const long j0 =
+        std::max(0L, static_cast<long>(std::ceil((std::min({a.y(), b.y(), c.y()}) - g.y0) / g.h)));
+    const long j1 = std::min(
+        g.ny - 1, static_cast<long>(std::floor((std::max({a.y(), b.y(), c.y()}) - g.y0) / g.h)));
     const int idx[3] = {ia, ib, ic};
     const Eigen::Vector2d p2[3] = {a.head<2>(), b.head<2>(), c.head<2>()};
     for (long j = j0; j <= j1; ++j) {
@@ -67,8 +71,8 @@ void collectCrossings(const Mesh& mesh, int8_t solid, const Grid& g,
         for (int k = 0; k < 3 && inside; ++k) {
           const int s = k, t = (k + 1) % 3;
           const bool canonical = idx[s] < idx[t];
-          const int sign = canonical ? edgeSign(p2[s], p2[t], px, py)
-                                     : -edgeSign(p2[t], p2[s], px, py);
+          const int sign =
+              canonical ? edgeSign(p2[s], p2[t], px, py) : -edgeSign(p2[t], p2[s], px, py);
           inside = sign * orientation > 0;
         }
         if (!inside) continue;
@@ -91,7 +95,8 @@ Result<ColumnEstimate> integrate(const Mesh* a, const Mesh* b, const ColumnOptio
   ColumnEstimate out;
   if (box.isEmpty()) return out;
   const double wx = box.sizes().x(), wy = box.sizes().y();
-  const double h = std::sqrt(std::max(wx * wy, 1e-12) / static_cast<double>(std::max(1L, o.columns)));
+  const double h =
+      std::sqrt(std::max(wx * wy, 1e-12) / static_cast<double>(std::max(1L, o.columns)));
   Grid g;
   g.h = h;
   // Off-grid offsets (irrational fractions of h) keep columns off lattice-aligned vertices.
@@ -108,7 +113,8 @@ Result<ColumnEstimate> integrate(const Mesh* a, const Mesh* b, const ColumnOptio
       [&](const tbb::blocked_range<size_t>& r, double sum) {
         for (size_t c = r.begin(); c != r.end(); ++c) {
           std::vector<Crossing>& x = columns[c];
-          std::sort(x.begin(), x.end(), [](const Crossing& p, const Crossing& q) { return p.z < q.z; });
+          std::sort(x.begin(), x.end(),
+                    [](const Crossing& p, const Crossing& q) { return p.z < q.z; });
           int w[2] = {0, 0};
           for (size_t k = 0; k < x.size(); ++k) {
             w[x[k].solid] += x[k].delta;

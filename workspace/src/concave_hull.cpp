@@ -141,9 +141,9 @@ std::optional<HullMethod> parseHullMethod(std::string_view text) {
 Result<Hull> computeConcaveHull(const Vertices& points, const HullOptions& o) {
   if (Status s = checkPoints(points); !s) return std::unexpected(s.error());
   if (o.alphaRadiusMm && !(std::isfinite(*o.alphaRadiusMm) && *o.alphaRadiusMm > 0.0))
-    return fail(ErrorCode::InvalidArgument,
-                fmt::format("the hull radius R must be a positive length in mm, got {}",
-                            *o.alphaRadiusMm));
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("the hull radius R must be a positive length in mm, got {}", *o.alphaRadiusMm));
   report(o.progress, "delaunay", 0.0);
   // The paper's filter needs only the exported cells, so its triangulation is freed at once;
   // the alpha shape keeps its triangulation until the classification.
@@ -196,9 +196,9 @@ Result<Hull> computeConcaveHull(const Vertices& points, const HullOptions& o) {
   if (hull.keptCells == 0) {
     const double smallest =
         std::sqrt(*std::min_element(complex.squaredRadius.begin(), complex.squaredRadius.end()));
-    hull.warnings.push_back(fmt::format(
-        "R = {:.4g} mm keeps no tetrahedron (the smallest circumradius is {:.4g} mm)",
-        hull.alphaRadiusMm, smallest));
+    hull.warnings.push_back(
+        fmt::format("R = {:.4g} mm keeps no tetrahedron (the smallest circumradius is {:.4g} mm)",
+                    hull.alphaRadiusMm, smallest));
   } else if (!hull.topology.acceptable()) {
     hull.warnings.push_back(fmt::format(
         "at R = {:.4g} mm the boundary is {} ({} pieces, {} non-manifold edges, {} "

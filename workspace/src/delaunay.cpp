@@ -138,13 +138,14 @@ Result<Delaunay3> Delaunay3::build(const Vertices& points, Purpose purpose) {
   if (dimension < 3)
     return fail(ErrorCode::TooFewElements,
                 fmt::format("the {} points lie on a {}: they enclose no volume", pts.size(),
-                            dimension == 2 ? "plane" : dimension == 1 ? "line" : "point"));
+                            dimension == 2   ? "plane"
+                            : dimension == 1 ? "line"
+                                             : "point"));
   return Delaunay3(std::move(impl));
 }
 
 CellComplex Delaunay3::cells() const {
-  return std::visit([&](auto& b) { return exportCells(*b.dt, impl_->vertexCount); },
-                    impl_->built);
+  return std::visit([&](auto& b) { return exportCells(*b.dt, impl_->vertexCount); }, impl_->built);
 }
 
 AlphaCells Delaunay3::alphaShape(double alphaRadiusMm) {
@@ -176,8 +177,7 @@ AlphaCells Delaunay3::alphaShape(double alphaRadiusMm) {
   }
   out.regularFacets.resize(static_cast<Eigen::Index>(facets.size()), 3);
   for (size_t i = 0; i < facets.size(); ++i)
-    out.regularFacets.row(static_cast<Eigen::Index>(i)) << facets[i][0], facets[i][1],
-        facets[i][2];
+    out.regularFacets.row(static_cast<Eigen::Index>(i)) << facets[i][0], facets[i][1], facets[i][2];
   return out;
 }
 

@@ -13,9 +13,9 @@ namespace exofit::workspace::detail {
 
 // What CGAL's alpha shape classified at one alpha.
 struct AlphaCells {
-  double volumeMm3 = 0.0;       // sum over INTERIOR cells
+  double volumeMm3 = 0.0;  // sum over INTERIOR cells
   Eigen::Index interiorCells = 0;
-  Faces regularFacets;          // REGULAR facets, oriented out of the interior, complex numbering
+  Faces regularFacets;  // REGULAR facets, oriented out of the interior, complex numbering
 };
 
 // A triangulation of a cloud, kept alive between the cell export and the alpha shape.

@@ -59,10 +59,14 @@ Layout layoutFor(std::span<const FitCurve> curves, const FitPlotOptions& o) {
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else
+      out += c;
   }
   return out;
 }
@@ -92,13 +96,17 @@ std::vector<unsigned char> renderPng(std::span<const FitCurve> curves, const Fit
   for (double p = l.yMin; p <= l.yMax + 1e-9; p += l.yStep) {
     const int y = static_cast<int>(std::lround(l.py(p)));
     cv::line(img, {static_cast<int>(l.left), y}, {static_cast<int>(l.right), y}, grey, thin);
-    text(fmt::format("{:.2f}", p), {static_cast<int>(l.left) - static_cast<int>(80 * scale * 2), y + 8}, scale * 1.3, black, false);
+    text(fmt::format("{:.2f}", p),
+         {static_cast<int>(l.left) - static_cast<int>(80 * scale * 2), y + 8}, scale * 1.3, black,
+         false);
   }
   for (int i = 0; i <= 10; ++i) {
     const double k = i / 10.0;
     const int x = static_cast<int>(std::lround(l.px(k)));
     cv::line(img, {x, static_cast<int>(l.top)}, {x, static_cast<int>(l.bottom)}, grey, thin);
-    text(fmt::format("{:.1f}", k), {x, static_cast<int>(l.bottom) + static_cast<int>(40 * scale * 2)}, scale * 1.3, black, true);
+    text(fmt::format("{:.1f}", k),
+         {x, static_cast<int>(l.bottom) + static_cast<int>(40 * scale * 2)}, scale * 1.3, black,
+         true);
   }
   cv::rectangle(img, {static_cast<int>(l.left), static_cast<int>(l.top)},
                 {static_cast<int>(l.right), static_cast<int>(l.bottom)}, black, thin * 2);
@@ -108,8 +116,10 @@ std::vector<unsigned char> renderPng(std::span<const FitCurve> curves, const Fit
              cv::LINE_AA);
   text(o.title, {o.widthPx / 2, static_cast<int>(0.07 * o.heightPx)}, scale * 2.0, black, true);
   text("k (0: share of the user's workspace covered, 1: share of the device's usable)",
-       {static_cast<int>((l.left + l.right) / 2), static_cast<int>(0.95 * o.heightPx)}, scale * 1.1, black, true);
-  text("P(k)", {static_cast<int>(0.02 * o.widthPx), static_cast<int>(l.top) - 20}, scale * 1.5, black, false);
+       {static_cast<int>((l.left + l.right) / 2), static_cast<int>(0.95 * o.heightPx)}, scale * 1.1,
+       black, true);
+  text("P(k)", {static_cast<int>(0.02 * o.widthPx), static_cast<int>(l.top) - 20}, scale * 1.5,
+       black, false);
   for (size_t i = 0; i < curves.size(); ++i) {
     const int y = static_cast<int>(l.top + 40 + 60 * scale * 2 * static_cast<double>(i));
     const int x = static_cast<int>(l.right + 0.02 * o.widthPx);
@@ -134,8 +144,9 @@ std::string fitPlotSvg(std::span<const FitCurve> curves, const FitPlotOptions& o
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       o.widthPx, o.heightPx);
   const double fs = o.heightPx / 40.0;
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
-                   o.widthPx / 2, 0.07 * o.heightPx, fs * 1.3, escape(o.title));
+  s +=
+      fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
+                  o.widthPx / 2, 0.07 * o.heightPx, fs * 1.3, escape(o.title));
   for (double p = l.yMin; p <= l.yMax + 1e-9; p += l.yStep) {
     s += fmt::format(
         "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ccc\"/>\n"
@@ -146,7 +157,8 @@ std::string fitPlotSvg(std::span<const FitCurve> curves, const FitPlotOptions& o
     const double k = i / 10.0;
     s += fmt::format(
         "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#ccc\"/>\n"
-        "<text x=\"{0:.1f}\" y=\"{3:.1f}\" font-size=\"{4:.1f}\" text-anchor=\"middle\">{5:.1f}</text>\n",
+        "<text x=\"{0:.1f}\" y=\"{3:.1f}\" font-size=\"{4:.1f}\" "
+        "text-anchor=\"middle\">{5:.1f}</text>\n",
         l.px(k), l.top, l.bottom, l.bottom + fs * 1.4, fs, k);
   }
   s += fmt::format(
@@ -175,7 +187,8 @@ std::string fitPlotSvg(std::span<const FitCurve> curves, const FitPlotOptions& o
         "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"{}\" "
         "stroke-width=\"4\"/>\n"
         "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"{:.1f}\">{}</text>\n"
-        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"{:.1f}\">P(0) = {:.3f}, P(1) = {:.3f}</text>\n",
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"{:.1f}\">P(0) = {:.3f}, P(1) = "
+        "{:.3f}</text>\n",
         x, y, x + 40, y, colour, x + 50, y + fs / 3, fs, escape(curves[i].label), x + 50,
         y + fs * 1.4, fs * 0.85, curves[i].p0, curves[i].p1);
   }
@@ -195,8 +208,8 @@ Status writeFitPlot(const std::filesystem::path& path, std::span<const FitCurve>
   if (ext == ".svg") return writeFileAtomically(path, fitPlotSvg(curves, options));
   if (ext == ".png") {
     const std::vector<unsigned char> png = renderPng(curves, options);
-    return writeFileAtomically(path,
-                               std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    return writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   }
   return fail(ErrorCode::UnsupportedFormat,
               fmt::format("{}: a plot is written as .svg or .png", path.string()));

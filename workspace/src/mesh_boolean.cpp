@@ -32,9 +32,9 @@ std::optional<SurfaceMesh> toSurfaceMesh(const Mesh& m) {
   for (Eigen::Index i = 0; i < m.vertices.rows(); ++i)
     v.push_back(s.add_vertex(K::Point_3(m.vertices(i, 0), m.vertices(i, 1), m.vertices(i, 2))));
   for (Eigen::Index f = 0; f < m.faces.rows(); ++f) {
-    const auto face = s.add_face(v[static_cast<size_t>(m.faces(f, 0))],
-                                 v[static_cast<size_t>(m.faces(f, 1))],
-                                 v[static_cast<size_t>(m.faces(f, 2))]);
+    const auto face =
+        s.add_face(v[static_cast<size_t>(m.faces(f, 0))], v[static_cast<size_t>(m.faces(f, 1))],
+                   v[static_cast<size_t>(m.faces(f, 2))]);
     if (face == SurfaceMesh::null_face()) return std::nullopt;
   }
   return s;
@@ -101,8 +101,7 @@ Result<SolidIntersection> intersectSolids(const Mesh& a, const Mesh& b) {
   try {
     ok = PMP::corefine_and_compute_intersection(*sa, *sb, out);
   } catch (const std::exception& e) {
-    return fail(ErrorCode::ProcessingFailed,
-                fmt::format("corefinement failed: {}", e.what()));
+    return fail(ErrorCode::ProcessingFailed, fmt::format("corefinement failed: {}", e.what()));
   }
   if (!ok)
     return fail(ErrorCode::ProcessingFailed,
@@ -127,7 +126,8 @@ Result<Mesh> wrapSolid(const Mesh& surface, const WrapOptions& o) {
   std::vector<std::array<size_t, 3>> faces;
   faces.reserve(static_cast<size_t>(surface.faces.rows()));
   for (Eigen::Index f = 0; f < surface.faces.rows(); ++f)
-    faces.push_back({static_cast<size_t>(surface.faces(f, 0)), static_cast<size_t>(surface.faces(f, 1)),
+    faces.push_back({static_cast<size_t>(surface.faces(f, 0)),
+                     static_cast<size_t>(surface.faces(f, 1)),
                      static_cast<size_t>(surface.faces(f, 2))});
   SurfaceMesh wrap;
   try {

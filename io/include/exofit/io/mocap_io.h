@@ -32,7 +32,8 @@ enum class TruncatedData {
 
 struct MocapReadOptions {
   TruncatedData truncated = TruncatedData::Fail;  // see TruncatedData
-  std::optional<LengthUnit> units = std::nullopt;  // overrides the unit the file declares; nullopt: the file's
+  std::optional<LengthUnit> units =
+      std::nullopt;  // overrides the unit the file declares; nullopt: the file's
 };
 
 // What the reader found besides the trajectories.
@@ -40,9 +41,9 @@ struct MocapFileInfo {
   MocapFormat format = MocapFormat::C3d;
   std::string encoding;  // C3D: "intel-float", "dec-integer", "mips-float", …; text: "text"
   LengthUnit unit = LengthUnit::Millimetre;  // unit of the stored numbers (scaled to mm on read)
-  Eigen::Index declaredFrames = 0;  // frames the header announces (CSV: the rows found)
-  Eigen::Index storedFrames = 0;    // frames read
-  Eigen::Index missingSamples = 0;  // marker-frames without a position (gap, invalid residual)
+  Eigen::Index declaredFrames = 0;           // frames the header announces (CSV: the rows found)
+  Eigen::Index storedFrames = 0;             // frames read
+  Eigen::Index missingSamples = 0;    // marker-frames without a position (gap, invalid residual)
   Eigen::Index nonFiniteSamples = 0;  // of those, coordinates stored as NaN or infinity
   double pointScale = 0.0;            // C3D POINT:SCALE (negative: float storage); 0 for text
   int analogChannelsPerFrame = 0;     // C3D analog words per 3D frame (skipped)

@@ -36,10 +36,10 @@ std::optional<BodyAxis> parseBodyAxis(std::string_view text);  // inverse of bod
 //  labs whose axes already follow the body, e.g. a seated subject facing the lab's +Y).
 struct PlateDefinition {
   std::vector<std::string> markers = {};  // 3 (A, B, C) or 1 (origin)
-  BodyAxis alongBC = BodyAxis::PlusZ;    // triangle: body axis of B→C
-  BodyAxis towardA = BodyAxis::PlusY;    // triangle: body axis of line BC → A
-  BodyAxis labX = BodyAxis::PlusX;       // one marker: body axis of the lab's +X
-  BodyAxis labY = BodyAxis::PlusY;       // one marker: body axis of the lab's +Y
+  BodyAxis alongBC = BodyAxis::PlusZ;     // triangle: body axis of B→C
+  BodyAxis towardA = BodyAxis::PlusY;     // triangle: body axis of line BC → A
+  BodyAxis labX = BodyAxis::PlusX;        // one marker: body axis of the lab's +X
+  BodyAxis labY = BodyAxis::PlusY;        // one marker: body axis of the lab's +Y
   Eigen::Vector3d originOffsetMm = Eigen::Vector3d::Zero();  // origin = A + this, body frame
 };
 
@@ -59,15 +59,15 @@ struct AnatomicalCloudOptions {
 
 // The cloud and what happened to every frame.
 struct AnatomicalCloud {
-  PointCloud cloud;                   // tracked points in the base frame, mm
-  std::vector<Eigen::Index> frames;   // the source frame (0-based) of each point
-  Eigen::Index framesTotal = 0;       // frames in the recording
+  PointCloud cloud;                        // tracked points in the base frame, mm
+  std::vector<Eigen::Index> frames;        // the source frame (0-based) of each point
+  Eigen::Index framesTotal = 0;            // frames in the recording
   Eigen::Index framesMissingPlate = 0;     // skipped: a plate marker not seen (or collinear)
   Eigen::Index framesMissingBracelet = 0;  // skipped: no complete diagonal
   Eigen::Index framesOneDiagonal = 0;      // kept on one diagonal (four-marker bracelet only)
-  double plateDistortionMm = 0.0;    // largest change of a plate side length from its median
-  double diagonalGapMeanMm = 0.0;    // mean distance between the two diagonal midpoints
-  double diagonalGapMaxMm = 0.0;     // largest such distance (bias of one-diagonal frames)
+  double plateDistortionMm = 0.0;          // largest change of a plate side length from its median
+  double diagonalGapMeanMm = 0.0;          // mean distance between the two diagonal midpoints
+  double diagonalGapMaxMm = 0.0;           // largest such distance (bias of one-diagonal frames)
 };
 
 // The base frame of one frame's plate markers (lab positions, mm) as baseFromLab.

@@ -22,8 +22,8 @@ enum class HullMethod {
   AlphaShape,  // CGAL Fixed_alpha_shape_3 at alpha = R² (interior cells, regular facets)
 };
 
-std::string_view hullMethodName(HullMethod method);                  // "paper" / "alpha"
-std::optional<HullMethod> parseHullMethod(std::string_view text);    // inverse
+std::string_view hullMethodName(HullMethod method);                // "paper" / "alpha"
+std::optional<HullMethod> parseHullMethod(std::string_view text);  // inverse
 
 // Shape of the boundary surface of the kept cells.
 struct HullTopology {
@@ -56,29 +56,30 @@ enum class HullSurface {
 
 struct HullOptions {
   HullMethod method = HullMethod::Paper;
-  std::optional<double> alphaRadiusMm = std::nullopt;  // R in mm; nullopt: automatic (see AutoRadiusOptions)
-  AutoRadiusOptions autoRadius = {};    // used when alphaRadiusMm is nullopt
+  std::optional<double> alphaRadiusMm =
+      std::nullopt;                   // R in mm; nullopt: automatic (see AutoRadiusOptions)
+  AutoRadiusOptions autoRadius = {};  // used when alphaRadiusMm is nullopt
   HullSurface surface = HullSurface::Build;
-  ProgressCallback progress = {};       // stages "delaunay", "radius", "alpha shape", "surface"
+  ProgressCallback progress = {};  // stages "delaunay", "radius", "alpha shape", "surface"
 };
 
 // The hull and how it was obtained.
 struct Hull {
   HullMethod method = HullMethod::Paper;
-  double volumeMm3 = 0.0;              // volume of the kept cells, mm³
-  double alphaRadiusMm = 0.0;          // R used, mm
-  bool radiusAutomatic = false;        // R came from the search
-  double radiusBracketLowMm = 0.0;     // automatic R: largest R tried that failed the criterion
-  int radiusEvaluations = 0;           // automatic R: boundary evaluations made
-  double convexHullVolumeMm3 = 0.0;    // all finite Delaunay cells (R = ∞), mm³
-  Eigen::Index inputPoints = 0;        // points given
-  Eigen::Index distinctPoints = 0;     // Delaunay vertices (duplicates merged)
-  Eigen::Index pointsOutside = 0;      // vertices in no kept cell (left out of the hull)
-  Eigen::Index cells = 0;              // finite Delaunay tetrahedra
-  Eigen::Index keptCells = 0;          // tetrahedra kept
-  HullTopology topology;               // of the boundary at R
-  Mesh surface;                        // boundary, outward, mm (empty with HullSurface::Skip)
-  std::vector<std::string> warnings;   // e.g. R below every circumradius
+  double volumeMm3 = 0.0;             // volume of the kept cells, mm³
+  double alphaRadiusMm = 0.0;         // R used, mm
+  bool radiusAutomatic = false;       // R came from the search
+  double radiusBracketLowMm = 0.0;    // automatic R: largest R tried that failed the criterion
+  int radiusEvaluations = 0;          // automatic R: boundary evaluations made
+  double convexHullVolumeMm3 = 0.0;   // all finite Delaunay cells (R = ∞), mm³
+  Eigen::Index inputPoints = 0;       // points given
+  Eigen::Index distinctPoints = 0;    // Delaunay vertices (duplicates merged)
+  Eigen::Index pointsOutside = 0;     // vertices in no kept cell (left out of the hull)
+  Eigen::Index cells = 0;             // finite Delaunay tetrahedra
+  Eigen::Index keptCells = 0;         // tetrahedra kept
+  HullTopology topology;              // of the boundary at R
+  Mesh surface;                       // boundary, outward, mm (empty with HullSurface::Skip)
+  std::vector<std::string> warnings;  // e.g. R below every circumradius
 };
 
 // The concave hull of `points` (#P×3, mm). Errors: TooFewElements (fewer than 4 distinct

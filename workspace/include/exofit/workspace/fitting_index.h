@@ -21,8 +21,8 @@ struct FittingIndex {
   double deviceMm3 = 0.0;        // |M|
   double intersectionMm3 = 0.0;  // |R ∩ M|
 
-  double p0() const { return intersectionMm3 / humanMm3; }   // share of R the device covers
-  double p1() const { return intersectionMm3 / deviceMm3; }  // share of M the user can use
+  double p0() const { return intersectionMm3 / humanMm3; }           // share of R the device covers
+  double p1() const { return intersectionMm3 / deviceMm3; }          // share of M the user can use
   double at(double k) const { return (1.0 - k) * p0() + k * p1(); }  // [PM18] eq. 1
 };
 
@@ -38,16 +38,16 @@ enum class SolidSurface {
 };
 
 struct FitOptions {
-  HullOptions hull = {};                            // for both clouds (method, R or automatic)
+  HullOptions hull = {};  // for both clouds (method, R or automatic)
   SolidSurface solid = SolidSurface::HullWhenValid;
-  WrapOptions wrap = {};                            // when a hull is wrapped
-  ColumnOptions columns = {};                       // the independent estimate of |R ∩ M|
+  WrapOptions wrap = {};       // when a hull is wrapped
+  ColumnOptions columns = {};  // the independent estimate of |R ∩ M|
 };
 
 // A workspace ready to be intersected.
 struct WorkspaceSolid {
-  Hull hull;        // concave hull of the cloud
-  Mesh solid;       // the closed surface used for intersections
+  Hull hull;   // concave hull of the cloud
+  Mesh solid;  // the closed surface used for intersections
   bool wrapped = false;
   double volumeMm3() const { return wrapped ? signedVolume(solid) : hull.volumeMm3; }
 };
@@ -58,10 +58,10 @@ Result<WorkspaceSolid> prepareWorkspace(const Vertices& points, const FitOptions
 
 // One device against one user.
 struct WorkspaceFit {
-  FittingIndex index;                   // from the exact intersection
-  double columnIntersectionMm3 = 0.0;   // the independent estimate
-  double columnSpacingMm = 0.0;         // its column spacing
-  Mesh intersection;                    // surface of R ∩ M
+  FittingIndex index;                  // from the exact intersection
+  double columnIntersectionMm3 = 0.0;  // the independent estimate
+  double columnSpacingMm = 0.0;        // its column spacing
+  Mesh intersection;                   // surface of R ∩ M
 };
 
 // Exact |R ∩ M| (corefinement) checked by columns. Errors: as intersectSolids,

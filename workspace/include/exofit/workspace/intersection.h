@@ -14,13 +14,13 @@ namespace exofit::workspace {
 
 // Whether a surface bounds a solid that corefinement accepts.
 struct SolidCheck {
-  bool closed = false;             // no boundary edge
-  bool manifold = false;           // no non-manifold edge or vertex
-  bool selfIntersecting = false;   // faces that cross (checked only when closed and manifold)
-  bool outward = false;            // positive enclosed volume
-  double volumeMm3 = 0.0;          // enclosed volume when closed
+  bool closed = false;            // no boundary edge
+  bool manifold = false;          // no non-manifold edge or vertex
+  bool selfIntersecting = false;  // faces that cross (checked only when closed and manifold)
+  bool outward = false;           // positive enclosed volume
+  double volumeMm3 = 0.0;         // enclosed volume when closed
   bool usable() const { return closed && manifold && !selfIntersecting && outward; }
-  std::string problem() const;     // "", or what is wrong in words
+  std::string problem() const;  // "", or what is wrong in words
 };
 
 // Checks a surface for corefinement.
@@ -57,8 +57,8 @@ struct ColumnOptions {
 // offset off the grid so lines miss vertices).
 struct ColumnEstimate {
   double volumeMm3 = 0.0;
-  long nx = 0, ny = 0;    // columns along x and y
-  double spacingMm = 0.0; // distance between columns
+  long nx = 0, ny = 0;     // columns along x and y
+  double spacingMm = 0.0;  // distance between columns
 };
 
 // Volume of one closed outward mesh by columns. Errors: TooFewElements (no faces).

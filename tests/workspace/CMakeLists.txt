@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+exofit_test(workspace
+  SOURCES
+    ../support/test_meshes.cpp
+    anatomical_workspace_test.cpp
+    concave_hull_test.cpp
+    fit_plot_test.cpp
+    fitting_index_test.cpp
+    intersection_test.cpp
+  DEPS exofit::workspace exofit::io)
+exofit_test(workspace_slow
+  SOURCES
+    workspace_slow_test.cpp
+  DEPS exofit::workspace
+  LABELS slow)
