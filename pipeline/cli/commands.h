@@ -7,5 +7,8 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addMocapCommand(CLI::App& app, CommandRunner& runner);
+void addVolumeCommand(CLI::App& app, CommandRunner& runner);
+void addFitCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli
