@@ -17,6 +17,7 @@ exofit_module(workspace
     src/delaunay.cpp
     src/fit_plot.cpp
     src/fitting_index.cpp
+    src/low_discrepancy.cpp
     src/mesh_boolean.cpp
   PUBLIC_DEPS exofit::core
   PRIVATE_DEPS CGAL::CGAL TBB::tbb fmt::fmt ${OpenCV_LIBS})

@@ -54,6 +54,12 @@ int runFit(const FitCliOptions& o) {
                                          o.labels.size(), o.devices.size())},
                        o.common);
   for (const std::string& plot : o.plots) {
+    std::string ext = std::filesystem::path(plot).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".svg" && ext != ".png")
+      return reportError(Error{ErrorCode::InvalidArgument,
+                               fmt::format("{}: a plot is written as .svg or .png", plot)},
+                         o.common);
     if (Status s = refuseToOverwriteInput(o.human, plot); !s)
       return reportError(s.error(), o.common);
     for (const std::string& d : o.devices)

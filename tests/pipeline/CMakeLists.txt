@@ -3,6 +3,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 exofit_test(pipeline
   SOURCES
     cli_inspect_test.cpp
+    cli_workspace_test.cpp
     ../support/cli_runner.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp

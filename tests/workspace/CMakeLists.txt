@@ -7,6 +7,7 @@ exofit_test(workspace
     fit_plot_test.cpp
     fitting_index_test.cpp
     intersection_test.cpp
+    low_discrepancy_test.cpp
   DEPS exofit::workspace exofit::io)
 exofit_test(workspace_slow
   SOURCES
