@@ -14,3 +14,9 @@ foreach(bench exofit_bench_workspace exofit_bench_workspace_peer)
   target_compile_definitions(${bench} PRIVATE EXOFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   exofit_apply_warnings(${bench})
 endforeach()
+
+add_executable(scan_simulator_bench scan_simulator_bench.cpp
+               ${PROJECT_SOURCE_DIR}/tests/support/implicit_bodies.cpp)
+target_include_directories(scan_simulator_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(scan_simulator_bench PRIVATE exofit::mannequin)
+exofit_apply_warnings(scan_simulator_bench)

@@ -10,5 +10,6 @@ void addInspectCommand(CLI::App& app, CommandRunner& runner);
 void addMocapCommand(CLI::App& app, CommandRunner& runner);
 void addVolumeCommand(CLI::App& app, CommandRunner& runner);
 void addFitCommand(CLI::App& app, CommandRunner& runner);
+void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
-       {&cli::addInspectCommand, &cli::addMocapCommand, &cli::addVolumeCommand, &cli::addFitCommand})
+       {&cli::addInspectCommand, &cli::addSimulateScanCommand, &cli::addMocapCommand,
+        &cli::addVolumeCommand, &cli::addFitCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@ exofit_test(pipeline
   SOURCES
     cli_inspect_test.cpp
     cli_workspace_test.cpp
+    simulate_scan_cli_test.cpp
     ../support/cli_runner.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
