@@ -51,6 +51,7 @@ def main():
     args = ap.parse_args()
 
     t0 = time.perf_counter()
+    c0 = time.process_time()
     points = np.unique(read_cloud(args.cloud), axis=0)
     t1 = time.perf_counter()
     tri = Delaunay(points)
@@ -68,6 +69,7 @@ def main():
     _, counts = np.unique(keys, return_counts=True)
     boundary = int((counts == 1).sum())
     t3 = time.perf_counter()
+    c3 = time.process_time()
     result = {
         "points": int(points.shape[0]),
         "alpha_radius_mm": args.alpha,
@@ -80,6 +82,7 @@ def main():
         "delaunay_s": t2 - t1,
         "filter_s": t3 - t2,
         "total_s": t3 - t1,
+        "cpu_s": c3 - c0,
     }
     if args.json:
         print(json.dumps(result))

@@ -44,6 +44,7 @@ BENCHMARK(BM_HullAutomaticR)
     ->ArgNames({"n", "alpha"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // One fixed R (the same cells for both methods): triangulation plus the filter only.
@@ -67,6 +68,7 @@ BENCHMARK(BM_HullFixedR)
     ->ArgNames({"n", "alpha"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // |R ∩ M| of two 10⁵-point workspaces: exact corefinement and the column estimate, on the
@@ -93,6 +95,7 @@ BENCHMARK(BM_Intersection)
     ->Arg(1)
     ->ArgName("columns")
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 }  // namespace

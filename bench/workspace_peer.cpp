@@ -5,6 +5,7 @@
 // For each cloud: exofit with the automatic R, exofit at that R (triangulation + filter),
 // the peer at that R; prints volumes, their difference, kept cells, boundary faces, times.
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
@@ -23,6 +24,20 @@ namespace fs = std::filesystem;
 
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU seconds of this process so far, all threads (the machine is shared: wall time alone
+// depends on the others' load).
+double cpuSeconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double loadAverage() {
+  double load[1] = {0.0};
+  return ::getloadavg(load, 1) == 1 ? load[0] : -1.0;
 }
 
 nlohmann::json runPeer(const fs::path& script, const fs::path& cloud, double radius) {
@@ -55,8 +70,9 @@ int main(int argc, char** argv) {
   cases.push_back({"ball r300 1e6", test::sampleBall(1000000, 300.0, test::Boundary::Sampled)});
   fmt::print(
       "| cloud | points | R (auto) mm | exofit m³ | peer m³ | rel. diff | kept cells exofit/peer | "
-      "boundary faces exofit/peer | exofit auto-R s | exofit fixed-R s | peer s | peer/exofit |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "boundary faces exofit/peer | exofit auto-R s (cpu) | exofit fixed-R s (cpu) | peer s (cpu) "
+      "| peer/exofit wall (cpu) | load |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     const fs::path file = dir / (std::to_string(c.points.rows()) + ".f64");
     {
@@ -64,18 +80,21 @@ int main(int argc, char** argv) {
       for (Eigen::Index i = 0; i < c.points.rows(); ++i)
         out.write(reinterpret_cast<const char*>(c.points.row(i).data()), 3 * sizeof(double));
     }
+    const double load = loadAverage();
     auto t0 = std::chrono::steady_clock::now();
+    double c0 = cpuSeconds();
     Result<workspace::Hull> automatic = workspace::computeConcaveHull(c.points);
-    const double tAuto = seconds(t0);
+    const double tAuto = seconds(t0), cAuto = cpuSeconds() - c0;
     if (!automatic) {
       fmt::print(stderr, "{}: {}\n", c.name, automatic.error().message);
       return 1;
     }
     t0 = std::chrono::steady_clock::now();
+    c0 = cpuSeconds();
     Result<workspace::Hull> fixed = workspace::computeConcaveHull(
         c.points,
         {.alphaRadiusMm = automatic->alphaRadiusMm, .surface = workspace::HullSurface::Skip});
-    const double tFixed = seconds(t0);
+    const double tFixed = seconds(t0), cFixed = cpuSeconds() - c0;
     const nlohmann::json peer = runPeer(script, file, automatic->alphaRadiusMm);
     if (peer.is_discarded() || peer.is_null()) {
       fmt::print(stderr, "{}: the peer failed (is python3-scipy installed?)\n", c.name);
