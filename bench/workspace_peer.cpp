@@ -101,14 +101,14 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double ours = fixed->volumeMm3, theirs = peer["volume_mm3"].get<double>();
-    const double tPeer = peer["total_s"].get<double>();
+    const double tPeer = peer["total_s"].get<double>(), cPeer = peer["cpu_s"].get<double>();
     fmt::print(
-        "| {} | {} | {:.3f} | {:.6f} | {:.6f} | {:.2e} | {}/{} | {}/{} | {:.2f} | {:.2f} | {:.2f} "
-        "| {:.1f} |\n",
+        "| {} | {} | {:.3f} | {:.6f} | {:.6f} | {:.2e} | {}/{} | {}/{} | {:.2f} ({:.2f}) | {:.2f} "
+        "({:.2f}) | {:.2f} ({:.2f}) | {:.1f} ({:.1f}) | {:.1f} |\n",
         c.name, c.points.rows(), automatic->alphaRadiusMm, ours * 1e-9, theirs * 1e-9,
         (theirs - ours) / ours, fixed->keptCells, peer["cells"].get<long>(),
-        automatic->topology.faces, peer["boundary_faces"].get<long>(), tAuto, tFixed, tPeer,
-        tPeer / tFixed);
+        automatic->topology.faces, peer["boundary_faces"].get<long>(), tAuto, cAuto, tFixed, cFixed,
+        tPeer, cPeer, tPeer / tFixed, cPeer / cFixed, load);
     std::fflush(stdout);
     fs::remove(file);
   }
