@@ -47,25 +47,28 @@ BENCHMARK(BM_HullAutomaticR)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
-// One fixed R (the same cells for both methods): triangulation plus the filter only.
+// One fixed R (the same cells for both methods): triangulation plus the filter only, on all
+// cores (parallel insertion) or on one.
 void BM_HullFixedR(benchmark::State& state) {
   const long n = state.range(0);
   const auto method = state.range(1) == 0 ? HullMethod::Paper : HullMethod::AlphaShape;
+  const int threads = static_cast<int>(state.range(2));
   const Vertices& p = cloud(n);
   const double spacing = std::cbrt(test::ballVolume(300.0) / static_cast<double>(n));
   for (auto _ : state) {
     Result<workspace::Hull> h =
         workspace::computeConcaveHull(p, {.method = method,
                                           .alphaRadiusMm = 2.0 * spacing,
-                                          .surface = workspace::HullSurface::Skip});
+                                          .surface = workspace::HullSurface::Skip,
+                                          .threads = threads});
     if (!h) state.SkipWithError(h.error().message.c_str());
     benchmark::DoNotOptimize(h->volumeMm3);
   }
   state.counters["points"] = static_cast<double>(p.rows());
 }
 BENCHMARK(BM_HullFixedR)
-    ->ArgsProduct({{100000, 1000000}, {0, 1}})
-    ->ArgNames({"n", "alpha"})
+    ->ArgsProduct({{100000, 1000000}, {0, 1}, {0, 1}})
+    ->ArgNames({"n", "alpha", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->MeasureProcessCPUTime()

@@ -25,6 +25,7 @@ struct FitCliOptions {
   std::string surfacesDir;
   bool wrap = false;
   std::string units = "mm";
+  int threads = 0;
   CommonOptions common;
 };
 
@@ -70,6 +71,7 @@ int runFit(const FitCliOptions& o) {
   workspace::FitOptions fit;
   fit.hull = {.method = *workspace::parseHullMethod(o.method),
               .alphaRadiusMm = *alpha,
+              .threads = o.threads,
               .progress = terminalProgress()};
   fit.solid = o.wrap ? workspace::SolidSurface::AlwaysWrap : workspace::SolidSurface::HullWhenValid;
 
@@ -192,6 +194,9 @@ void addFitCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_flag("--wrap", o->wrap, "Always intersect alpha wraps of the hulls");
   cmd->add_option("--units", o->units, "Length unit of the clouds (mm, cm, dm, m, auto)")
       ->default_str("mm");
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores, 1: sequential)")
+      ->check(CLI::Range(0, 256))
+      ->default_str("0");
   addJsonFlag(*cmd, o->common);
   cmd->callback([o, &runner] { runner = [o] { return runFit(*o); }; });
 }

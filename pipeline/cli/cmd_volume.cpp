@@ -17,6 +17,7 @@ struct VolumeOptions {
   std::string alpha = "auto";
   std::string surface;
   std::string units = "mm";
+  int threads = 0;
   CommonOptions common;
 };
 
@@ -81,6 +82,9 @@ void addVolumeCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--surface", o->surface, "Write the hull surface (.ply, .stl, .obj, .off)");
   cmd->add_option("--units", o->units, "Length unit of the cloud (mm, cm, dm, m, auto)")
       ->default_str("mm");
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores, 1: sequential)")
+      ->check(CLI::Range(0, 256))
+      ->default_str("0");
   addJsonFlag(*cmd, o->common);
   cmd->callback([o, &runner] { runner = [o] { return runVolume(*o); }; });
 }

@@ -2,6 +2,7 @@
 #include "exofit/workspace/concave_hull.h"
 
 #include <fmt/format.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -138,8 +139,20 @@ std::optional<HullMethod> parseHullMethod(std::string_view text) {
   return std::nullopt;
 }
 
-Result<Hull> computeConcaveHull(const Vertices& points, const HullOptions& o) {
-  if (Status s = checkPoints(points); !s) return std::unexpected(s.error());
+namespace {
+
+Delaunay3::Insertion insertionFor(int threads) {
+  return threads == 1 ? Delaunay3::Insertion::Sequential : Delaunay3::Insertion::Parallel;
+}
+
+// Runs `work` on `threads` TBB workers (0: all cores).
+template <class Work>
+auto withThreads(int threads, const Work& work) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  return arena.execute(work);
+}
+
+Result<Hull> concaveHull(const Vertices& points, const HullOptions& o) {
   if (o.alphaRadiusMm && !(std::isfinite(*o.alphaRadiusMm) && *o.alphaRadiusMm > 0.0))
     return fail(
         ErrorCode::InvalidArgument,
@@ -150,9 +163,11 @@ Result<Hull> computeConcaveHull(const Vertices& points, const HullOptions& o) {
   std::optional<Delaunay3> alphaDt;
   CellComplex complex;
   {
-    Result<Delaunay3> dt = Delaunay3::build(points, o.method == HullMethod::AlphaShape
-                                                        ? Delaunay3::Purpose::AlphaShape
-                                                        : Delaunay3::Purpose::CellsOnly);
+    Result<Delaunay3> dt =
+        Delaunay3::build(points,
+                         o.method == HullMethod::AlphaShape ? Delaunay3::Purpose::AlphaShape
+                                                            : Delaunay3::Purpose::CellsOnly,
+                         insertionFor(o.threads));
     if (!dt) return std::unexpected(dt.error());
     complex = dt->cells();
     if (o.method == HullMethod::AlphaShape) alphaDt.emplace(std::move(*dt));
@@ -215,17 +230,30 @@ Result<Hull> computeConcaveHull(const Vertices& points, const HullOptions& o) {
   return hull;
 }
 
+}  // namespace
+
+Result<Hull> computeConcaveHull(const Vertices& points, const HullOptions& o) {
+  if (Status s = checkPoints(points); !s) return std::unexpected(s.error());
+  if (o.threads < 0)
+    return fail(ErrorCode::InvalidArgument,
+                fmt::format("threads must be 0 (all cores) or more, got {}", o.threads));
+  return withThreads(o.threads, [&] { return concaveHull(points, o); });
+}
+
 Result<std::vector<RadiusSample>> sweepHullRadius(const Vertices& points,
                                                   const std::vector<double>& radiiMm,
-                                                  const ProgressCallback& progress) {
+                                                  const ProgressCallback& progress, int threads) {
   if (Status s = checkPoints(points); !s) return std::unexpected(s.error());
+  if (threads < 0) return fail(ErrorCode::InvalidArgument, "threads must be 0 or more");
   for (double r : radiiMm)
     if (!(std::isfinite(r) && r > 0.0))
       return fail(ErrorCode::InvalidArgument,
                   fmt::format("hull radii must be positive lengths in mm, got {}", r));
   CellComplex complex;
   {
-    Result<Delaunay3> dt = Delaunay3::build(points, Delaunay3::Purpose::CellsOnly);
+    Result<Delaunay3> dt = withThreads(threads, [&] {
+      return Delaunay3::build(points, Delaunay3::Purpose::CellsOnly, insertionFor(threads));
+    });
     if (!dt) return std::unexpected(dt.error());
     complex = dt->cells();
   }
@@ -234,7 +262,7 @@ Result<std::vector<RadiusSample>> sweepHullRadius(const Vertices& points,
     detail::Filtered f;
     RadiusSample s;
     s.alphaRadiusMm = radiiMm[i];
-    s.topology = topologyAt(complex, radiiMm[i], &f);
+    s.topology = withThreads(threads, [&] { return topologyAt(complex, radiiMm[i], &f); });
     s.volumeMm3 = f.volumeMm3;
     s.keptCells = f.keptCells;
     out.push_back(s);

@@ -63,16 +63,20 @@ struct Built {
 };
 
 template <class Dt>
-Built<Dt> triangulate(const std::vector<std::pair<K::Point_3, int>>& pts) {
+Built<Dt> triangulate(const std::vector<std::pair<K::Point_3, int>>& pts, bool parallel) {
   Built<Dt> b;
-  CGAL::Bbox_3 box;
-  for (const auto& [p, i] : pts) box += p.bbox();
 #ifdef CGAL_LINKED_WITH_TBB
-  b.lock = std::make_unique<typename Dt::Lock_data_structure>(box, 50);
-  b.dt = std::make_unique<Dt>(pts.begin(), pts.end(), b.lock.get());
-#else
-  b.dt = std::make_unique<Dt>(pts.begin(), pts.end());
+  if (parallel) {
+    // Without a lock structure the concurrent triangulation inserts sequentially.
+    CGAL::Bbox_3 box;
+    for (const auto& [p, i] : pts) box += p.bbox();
+    b.lock = std::make_unique<typename Dt::Lock_data_structure>(box, 50);
+    b.dt = std::make_unique<Dt>(pts.begin(), pts.end(), b.lock.get());
+    return b;
+  }
 #endif
+  (void)parallel;
+  b.dt = std::make_unique<Dt>(pts.begin(), pts.end());
   return b;
 }
 
@@ -120,7 +124,7 @@ Delaunay3::Delaunay3(Delaunay3&&) noexcept = default;
 Delaunay3& Delaunay3::operator=(Delaunay3&&) noexcept = default;
 Delaunay3::~Delaunay3() = default;
 
-Result<Delaunay3> Delaunay3::build(const Vertices& points, Purpose purpose) {
+Result<Delaunay3> Delaunay3::build(const Vertices& points, Purpose purpose, Insertion insertion) {
   const std::vector<std::pair<K::Point_3, int>> pts = distinctPoints(points);
   if (pts.size() < 4)
     return fail(ErrorCode::TooFewElements,
@@ -129,10 +133,10 @@ Result<Delaunay3> Delaunay3::build(const Vertices& points, Purpose purpose) {
   impl->vertexCount = static_cast<Eigen::Index>(pts.size());
   int dimension = 0;
   if (purpose == Purpose::AlphaShape) {
-    impl->built = triangulate<AlphaDt>(pts);
+    impl->built = triangulate<AlphaDt>(pts, insertion == Insertion::Parallel);
     dimension = std::get<Built<AlphaDt>>(impl->built).dt->dimension();
   } else {
-    impl->built = triangulate<LeanDt>(pts);
+    impl->built = triangulate<LeanDt>(pts, insertion == Insertion::Parallel);
     dimension = std::get<Built<LeanDt>>(impl->built).dt->dimension();
   }
   if (dimension < 3)

@@ -23,9 +23,11 @@ class Delaunay3 {
  public:
   enum class Purpose { CellsOnly, AlphaShape };
 
-  // Triangulates `points` (in parallel where CGAL was built with TBB). Errors: TooFewElements
-  // (fewer than 4 distinct points, or all on one plane).
-  static Result<Delaunay3> build(const Vertices& points, Purpose purpose);
+  enum class Insertion { Parallel, Sequential };
+
+  // Triangulates `points` (Insertion::Parallel: CGAL's parallel insertion, where CGAL was
+  // built with TBB). Errors: TooFewElements (fewer than 4 distinct points, or all on a plane).
+  static Result<Delaunay3> build(const Vertices& points, Purpose purpose, Insertion insertion);
 
   Delaunay3(Delaunay3&&) noexcept;
   Delaunay3& operator=(Delaunay3&&) noexcept;

@@ -60,6 +60,7 @@ struct HullOptions {
       std::nullopt;                   // R in mm; nullopt: automatic (see AutoRadiusOptions)
   AutoRadiusOptions autoRadius = {};  // used when alphaRadiusMm is nullopt
   HullSurface surface = HullSurface::Build;
+  int threads = 0;  // worker threads: 0 all cores (parallel Delaunay insertion), 1 sequential
   ProgressCallback progress = {};  // stages "delaunay", "radius", "alpha shape", "surface"
 };
 
@@ -99,7 +100,8 @@ struct RadiusSample {
 // Errors: as computeConcaveHull.
 Result<std::vector<RadiusSample>> sweepHullRadius(const Vertices& points,
                                                   const std::vector<double>& radiiMm,
-                                                  const ProgressCallback& progress = {});
+                                                  const ProgressCallback& progress = {},
+                                                  int threads = 0);
 
 // Topology of a triangle soup's surface as HullTopology counts it (exposed for tests).
 HullTopology analyzeSurface(const Faces& faces);
