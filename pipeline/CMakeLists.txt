@@ -17,8 +17,14 @@ add_executable(exofit
   cli/cmd_mocap.cpp
   cli/cmd_simulate_scan.cpp
   cli/cmd_volume.cpp
-  cli/workspace_cli.cpp)
-target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::mannequin exofit::workspace
+  cli/cmd_workspace.cpp
+  cli/workspace_cli.cpp
+  cli/cmd_fk.cpp
+  cli/cmd_params.cpp
+  cli/cmd_ssm.cpp
+  cli/kinematics_json.cpp)
+target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::kinematics exofit::mannequin
+                                     exofit::workspace
                                      exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)

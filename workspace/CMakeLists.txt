@@ -10,6 +10,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 exofit_module(workspace
   SOURCES
+    src/analytical_workspace.cpp
     src/anatomical_workspace.cpp
     src/cell_complex.cpp
     src/concave_hull.cpp
@@ -19,7 +20,7 @@ exofit_module(workspace
     src/fitting_index.cpp
     src/low_discrepancy.cpp
     src/mesh_boolean.cpp
-  PUBLIC_DEPS exofit::core
+  PUBLIC_DEPS exofit::core exofit::kinematics
   PRIVATE_DEPS CGAL::CGAL TBB::tbb fmt::fmt ${OpenCV_LIBS})
 if(TARGET CGAL::TBB_support)
   target_link_libraries(exofit_workspace PRIVATE CGAL::TBB_support)

@@ -46,13 +46,14 @@ Result<kinematics::ExoskeletonModel> loadModel(const WorkspaceOptions& o,
 
 int runWorkspace(const WorkspaceOptions& o) {
   if (!o.params.empty())
-    if (Status s = refuseToOverwriteInput(o.params, o.out); !s) return reportError(s.error(), o.common);
+    if (Status s = refuseToOverwriteInput(o.params, o.out); !s)
+      return reportError(s.error(), o.common);
   const std::optional<kinematics::Variant> variant = kinematics::parseVariant(o.variant);
   if (!variant)
-    return reportError(Error{ErrorCode::InvalidArgument,
-                             fmt::format("--variant is none, coronal or transverse, got '{}'",
-                                         o.variant)},
-                       o.common);
+    return reportError(
+        Error{ErrorCode::InvalidArgument,
+              fmt::format("--variant is none, coronal or transverse, got '{}'", o.variant)},
+        o.common);
   Result<kinematics::ExoskeletonModel> model = loadModel(o, *variant);
   if (!model) return reportError(model.error(), o.common);
 
@@ -67,9 +68,9 @@ int runWorkspace(const WorkspaceOptions& o) {
   }
   if (!o.elbowDeg.empty()) {
     if (o.elbowDeg.size() != 2)
-      return reportError(Error{ErrorCode::InvalidArgument,
-                               "--elbow takes MIN,MAX in degrees, e.g. --elbow 0,145"},
-                         o.common);
+      return reportError(
+          Error{ErrorCode::InvalidArgument, "--elbow takes MIN,MAX in degrees, e.g. --elbow 0,145"},
+          o.common);
     sweep.elbowRangeRad = JointRange{rad(o.elbowDeg[0]), rad(o.elbowDeg[1])};
   }
   Result<workspace::AnalyticalWorkspace> w = workspace::computeAnalyticalWorkspace(*model, sweep);
@@ -79,6 +80,7 @@ int runWorkspace(const WorkspaceOptions& o) {
   nlohmann::json ranges = nlohmann::json::object();
   for (int j = 0; j < kJointCount; ++j)
     ranges[std::string(jointName(j))] = {deg(w->rangesRad[j].minRad), deg(w->rangesRad[j].maxRad)};
+  const Eigen::AlignedBox3d box = boundingBox(w->cloud.points);
   if (o.common.json) {
     printJson({{"status", "ok"},
                {"out", o.out},
@@ -91,10 +93,8 @@ int runWorkspace(const WorkspaceOptions& o) {
                                     : nlohmann::json(nullptr)},
                {"ranges_deg", ranges},
                {"bounding_box_mm",
-                {{"min", {boundingBox(w->cloud.points).min().x(), boundingBox(w->cloud.points).min().y(),
-                          boundingBox(w->cloud.points).min().z()}},
-                 {"max", {boundingBox(w->cloud.points).max().x(), boundingBox(w->cloud.points).max().y(),
-                          boundingBox(w->cloud.points).max().z()}}}},
+                {{"min", {box.min().x(), box.min().y(), box.min().z()}},
+                 {"max", {box.max().x(), box.max().y(), box.max().z()}}}},
                {"frame", kBaseFrameDescription}});
   } else {
     fmt::print("{} workspace ({}): {} points, {}, written to {}\n",

@@ -11,5 +11,9 @@ void addMocapCommand(CLI::App& app, CommandRunner& runner);
 void addVolumeCommand(CLI::App& app, CommandRunner& runner);
 void addFitCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
+void addParamsCommand(CLI::App& app, CommandRunner& runner);
+void addFkCommand(CLI::App& app, CommandRunner& runner);
+void addSsmCommand(CLI::App& app, CommandRunner& runner);
+void addWorkspaceCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli
