@@ -15,6 +15,7 @@ exofit_module(workspace
     src/cell_complex.cpp
     src/concave_hull.cpp
     src/column_volume.cpp
+    src/device_workspace.cpp
     src/delaunay.cpp
     src/fit_plot.cpp
     src/fitting_index.cpp

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// exofit mocap, volume and fit as a user meets them: outputs, --json keys, exit codes.
+// exofit workspace, mocap, volume and fit as a user meets them: outputs, --json keys, exit codes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +10,10 @@
 #include "exofit/core/error.h"
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/point_cloud_io.h"
+#include "exofit/io/truth_json.h"
+#include "exofit/kinematics/batch_fk.h"
+#include "exofit/kinematics/forward_kinematics.h"
+#include "synthetic_subject.h"
 #include "test_clouds.h"
 #include "test_files.h"
 
@@ -50,7 +54,7 @@ std::string writeRecording(const test::TempDir& dir) {
 }
 
 TEST(CliWorkspace, HelpTeaches) {
-  for (const char* command : {"mocap", "volume", "fit"}) {
+  for (const char* command : {"workspace", "mocap", "volume", "fit"}) {
     const auto r = runCli({command, "--help"});
     EXPECT_EQ(r.exitCode, kExitOk) << command;
     EXPECT_NE(r.out.find("Example"), std::string::npos) << command;
@@ -160,6 +164,85 @@ TEST(CliWorkspace, FitGivesPAndPlots) {
       runCli({"fit", "--human", human, "--device", device, "--plot", (dir / "f.gif").string()})
           .exitCode,
       kExitUsage);
+}
+
+TEST(CliWorkspace, WorkspaceSweepsTheTable2Model) {
+  test::TempDir dir("exofit_cli_workspace");
+  const std::string out = (dir / "coronal.ply").string();
+  const auto r = runCli(
+      {"workspace", "--table2", "--variant", "coronal", "--step", "30", "--out", out, "--json"});
+  ASSERT_EQ(r.exitCode, kExitOk) << r.err;
+  const nlohmann::json doc = parseJson(r.out);
+  EXPECT_EQ(doc["status"], "ok");
+  EXPECT_EQ(doc["points"], 4320);
+  EXPECT_EQ(doc["sampling"], "grid 30° (2×8×9×5×6 = 4320 poses)");
+  EXPECT_EQ(doc["grid_samples"], nlohmann::json({2, 8, 9, 5, 6}));
+  EXPECT_NEAR(doc["ranges_deg"]["abduction"][1].get<double>(), 160.0, 1e-9);
+  Result<io::LoadedCloud> cloud = io::readPointCloud(out);
+  ASSERT_TRUE(cloud) << cloud.error().message;
+  ASSERT_EQ(cloud->cloud.size(), 4320);
+  // The last pose is every joint at its maximum.
+  const kinematics::ExoskeletonModel model =
+      kinematics::table2Model(kinematics::Variant::CoronalClavicle);
+  JointAngles top;
+  for (int j = 0; j < kJointCount; ++j) top[j] = model.jointRanges()[j].maxRad;
+  EXPECT_LT(
+      (cloud->cloud.points.row(4319).transpose() - kinematics::trackedPoint(model, top)).norm(),
+      1e-3);  // PLY stores floats
+
+  const auto q =
+      runCli({"workspace", "--table2", "--variant", "none", "--samples", "500", "--sequence",
+              "halton", "--elbow", "10,120", "--out", (dir / "none.xyz").string(), "--json"});
+  ASSERT_EQ(q.exitCode, kExitOk) << q.err;
+  EXPECT_EQ(parseJson(q.out)["sampling"], "halton 500 poses");
+  EXPECT_NEAR(parseJson(q.out)["ranges_deg"]["elbow"][0].get<double>(), 10.0, 1e-9);
+
+  // Usage errors: no model, two models, grid and samples together, a bad elbow range.
+  EXPECT_EQ(runCli({"workspace", "--out", out}).exitCode, kExitUsage);
+  EXPECT_EQ(
+      runCli({"workspace", "--table2", "--step", "10", "--samples", "100", "--out", out}).exitCode,
+      kExitUsage);
+  EXPECT_EQ(runCli({"workspace", "--table2", "--variant", "sagittal", "--out", out}).exitCode,
+            kExitUsage);
+  EXPECT_EQ(runCli({"workspace", "--table2", "--elbow", "90", "--out", out}).exitCode, kExitUsage);
+  const auto reversed =
+      runCli({"workspace", "--table2", "--elbow", "120,10", "--out", out, "--json"});
+  EXPECT_EQ(reversed.exitCode, kExitUsage);
+  EXPECT_EQ(parseJson(reversed.out)["error"]["code"], "invalid_argument");
+  EXPECT_EQ(runCli({"workspace", "--table2", "--step", "0.1", "--out", out}).exitCode, kExitUsage);
+}
+
+// The whole chain a user runs: params from a subject, the device's sweep, the human cloud
+// from a real recording, P(k).
+TEST(CliWorkspace, FitOfAParamsFileAgainstAMocapTrial) {
+  const fs::path c3d =
+      fs::path(EXOFIT_SHARED_DATA_DIR) / "pyomeca-irsst-upperlimb" / "markers_analogs.c3d";
+  if (!fs::exists(c3d)) GTEST_SKIP() << "shared data not found at " << c3d;
+  test::TempDir dir("exofit_cli_fit_params");
+  const fs::path truth = dir / "subject.truth.json";
+  ASSERT_TRUE(io::writeTruth(truth, test::syntheticTruth()));
+  const std::string params = (dir / "params.json").string();
+  ASSERT_EQ(runCli({"params", truth.string(), "--out", params}).exitCode, kExitOk);
+  const std::string device = (dir / "device.ply").string();
+  const auto w = runCli({"workspace", "--params", params, "--variant", "coronal", "--samples",
+                         "20000", "--out", device, "--json"});
+  ASSERT_EQ(w.exitCode, kExitOk) << w.err;
+  EXPECT_EQ(parseJson(w.out)["model"], params);
+  EXPECT_EQ(runCli({"workspace", "--params", params, "--out", params}).exitCode, kExitUsage);
+  const std::string human = (dir / "human.ply").string();
+  ASSERT_EQ(runCli({"mocap", c3d.string(), "--out", human}).exitCode, kExitOk);
+  const auto f = runCli({"fit", "--human", human, "--device", device, "--json"});
+  ASSERT_EQ(f.exitCode, kExitOk) << f.err;
+  const nlohmann::json doc = parseJson(f.out);
+  const double p0 = doc["P0"].get<double>(), p1 = doc["P1"].get<double>();
+  EXPECT_GT(p0, 0.0);
+  EXPECT_LE(p0, 1.0);
+  EXPECT_GT(p1, 0.0);
+  EXPECT_LE(p1, 1.0);
+  EXPECT_NEAR(p0 * doc["human_m3"].get<double>(), p1 * doc["device_m3"].get<double>(), 1e-9);
+  const nlohmann::json& d = doc["devices"][0];
+  EXPECT_NEAR(d["intersection_columns_m3"].get<double>(), d["intersection_m3"].get<double>(),
+              0.02 * d["intersection_m3"].get<double>());
 }
 
 }  // namespace
