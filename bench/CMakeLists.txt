@@ -20,7 +20,10 @@ target_link_libraries(exofit_bench_workspace PRIVATE exofit::workspace benchmark
 add_executable(exofit_bench_workspace_peer workspace_peer.cpp)
 target_link_libraries(exofit_bench_workspace_peer PRIVATE exofit::workspace fmt::fmt
                                                           nlohmann_json::nlohmann_json)
-foreach(bench exofit_bench_workspace exofit_bench_workspace_peer)
+# The reproduction study of [PM18] Tables 6–7 (docs/reproduction.md).
+add_executable(exofit_reproduction_study reproduction_study.cpp)
+target_link_libraries(exofit_reproduction_study PRIVATE exofit::workspace exofit::io fmt::fmt)
+foreach(bench exofit_bench_workspace exofit_bench_workspace_peer exofit_reproduction_study)
   target_include_directories(${bench} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${bench} PRIVATE EXOFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   exofit_apply_warnings(${bench})

@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Concave-hull volumes and intersections (docs/performance.md, "Workspace volumes").
+// Device sweeps, concave-hull volumes and intersections (docs/performance.md, "Workspace
+// volumes").
 //   build/bench/exofit_bench_workspace --benchmark_counters_tabular=true
-// Clouds: points uniform in a 300 mm ball with its sphere sampled at the same spacing.
+// Sweeps: the Table 2 coronal model. Clouds: points uniform in a 300 mm ball with its sphere
+// sampled at the same spacing.
 #include <benchmark/benchmark.h>
 
+#include <numbers>
+
+#include "exofit/workspace/analytical_workspace.h"
 #include "exofit/workspace/concave_hull.h"
 #include "exofit/workspace/intersection.h"
 #include "test_clouds.h"
@@ -21,6 +26,35 @@ const Vertices& cloud(long n, int which = 0) {
                          Eigen::Vector3d(which * 200.0, which * 50.0, 0.0), 100 + which);
   return c;
 }
+
+// The device sweep alone (grid 10°: 327 600 poses; Sobol 10⁶ poses), all cores or one.
+void BM_AnalyticalSweep(benchmark::State& state) {
+  const kinematics::ExoskeletonModel model =
+      kinematics::table2Model(kinematics::Variant::CoronalClavicle);
+  workspace::SweepOptions o;
+  if (state.range(0) == 1) {
+    o.sampling = workspace::SweepSampling::QuasiRandom;
+    o.samples = 1000000;
+  } else {
+    o.gridStepRad = 10.0 * std::numbers::pi / 180.0;
+  }
+  o.threads = static_cast<int>(state.range(1));
+  long poses = 0;
+  for (auto _ : state) {
+    Result<workspace::AnalyticalWorkspace> w = workspace::computeAnalyticalWorkspace(model, o);
+    if (!w) state.SkipWithError(w.error().message.c_str());
+    poses = w->poses;
+    benchmark::DoNotOptimize(w->cloud.points.data());
+  }
+  state.counters["poses"] = static_cast<double>(poses);
+  state.SetItemsProcessed(state.iterations() * poses);
+}
+BENCHMARK(BM_AnalyticalSweep)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"sobol", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // The automatic R and the volume, surface included: what `exofit volume` does.
 void BM_HullAutomaticR(benchmark::State& state) {
