@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <string>
@@ -77,8 +78,10 @@ Measured hullOf(const Vertices& points, std::optional<double> radius = std::null
   Result<workspace::Hull> h = workspace::computeConcaveHull(
       points, {.alphaRadiusMm = radius, .surface = workspace::HullSurface::Skip});
   if (!h) {
-    fmt::print(stderr, "hull failed: {}\n", h.error().message);
-    std::exit(1);
+    // Reported as NaN in the tables (grid clouds can defeat the automatic R), not fatal.
+    fmt::print(stderr, "hull failed ({} points): {}\n", points.rows(), h.error().message);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, nan, nan, seconds(t0), static_cast<long>(points.rows())};
   }
   return {m3(h->volumeMm3), m3(h->convexHullVolumeMm3), h->alphaRadiusMm, seconds(t0),
           static_cast<long>(points.rows())};
@@ -111,7 +114,7 @@ struct ShoulderMeasurements {
   double flexionMaxDeg = 0.0;    // the same over the FLX trials
   double flexionPlaneDeg = 0.0;  // plane of elevation at the FLX peaks (0 lateral, 90 forward)
   double abductionPlaneDeg = 0.0;
-  double ghAngleMinDeg = 0.0;    // lowest coronal angle of GH about IJ (depressed)
+  double ghAngleMinDeg = 0.0;         // lowest coronal angle of GH about IJ (depressed)
   std::vector<double> ghAngleMaxDeg;  // per 10° bin of elevation, the highest angle reached at
                                       // that elevation or below (cumulative)
   int trials = 0;
@@ -174,16 +177,16 @@ std::optional<ShoulderMeasurements> measureSeth(const fs::path& dir) {
 // elevation, the GH rise (γ1) below what the recordings reached at that elevation, axial
 // rotation and elbow ranges from the norms.
 struct HumanRom {
-  double abductionMaxDeg = 150.0;  // plane 0° (measured)
-  double flexionMaxDeg = 150.0;    // plane 90° (measured)
-  double extensionMaxDeg = 60.0;   // plane −90°: AAOS norm (Greene & Heckman 1994)
+  double abductionMaxDeg = 150.0;       // plane 0° (measured)
+  double flexionMaxDeg = 150.0;         // plane 90° (measured)
+  double extensionMaxDeg = 60.0;        // plane −90°: AAOS norm (Greene & Heckman 1994)
   double horizontalFlexionDeg = 135.0;  // how far forward-medial the arm reaches at 90° elevation
-  double crossBodyMaxDeg = 45.0;   // elevation reachable across the front of the body (plane 180°)
-  double internalRotationDeg = 70.0;   // AAOS
-  double externalRotationDeg = 90.0;   // AAOS
-  double elbowMaxDeg = 145.0;          // AAOS 150; 145 as for the device
-  double ghAngleMinDeg = -10.0;        // measured
-  std::vector<double> ghAngleMaxDeg;   // measured, per 10° of elevation (empty: no GH motion)
+  double crossBodyMaxDeg = 45.0;  // elevation reachable across the front of the body (plane 180°)
+  double internalRotationDeg = 70.0;  // AAOS
+  double externalRotationDeg = 90.0;  // AAOS
+  double elbowMaxDeg = 145.0;         // AAOS 150; 145 as for the device
+  double ghAngleMinDeg = -10.0;       // measured
+  std::vector<double> ghAngleMaxDeg;  // measured, per 10° of elevation (empty: no GH motion)
 };
 
 // Piecewise-linear envelope of the largest humeral elevation over the plane of elevation.
@@ -197,7 +200,8 @@ double elevationLimitDeg(const HumanRom& r, double planeDeg) {
                                                         {180.0, r.crossBodyMaxDeg}}};
   for (size_t i = 0; i + 1 < knots.size(); ++i)
     if (planeDeg <= knots[i + 1].first) {
-      const double t = (planeDeg - knots[i].first) / std::max(1e-9, knots[i + 1].first - knots[i].first);
+      const double t =
+          (planeDeg - knots[i].first) / std::max(1e-9, knots[i + 1].first - knots[i].first);
       return knots[i].second + t * (knots[i + 1].second - knots[i].second);
     }
   return r.crossBodyMaxDeg;
@@ -232,11 +236,13 @@ HumanCloud humanWorkspace(const HumanRom& r, long samples) {
       workspace::quasiRandomPoints(workspace::QuasiRandomSequence::Sobol, samples, kJointCount);
   kinematics::PoseList poses(samples, kJointCount), straight(samples, kJointCount);
   for (int j = 0; j < kJointCount; ++j)
-    poses.col(j) = (rad(box[j].first) + u.col(j).array() * rad(box[j].second - box[j].first)).matrix();
+    poses.col(j) =
+        (rad(box[j].first) + u.col(j).array() * rad(box[j].second - box[j].first)).matrix();
   straight = poses;
   straight.col(4).setZero();
   const Vertices wrist = kinematics::computeBatchFk(arm, poses);
-  const Vertices a = kinematics::computeBatchFk(arm, straight), b = kinematics::computeBatchFk(arm2, straight);
+  const Vertices a = kinematics::computeBatchFk(arm, straight),
+                 b = kinematics::computeBatchFk(arm2, straight);
   const double m = arm.dimensions().mMm;
   std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < samples; ++i) {
@@ -246,13 +252,15 @@ HumanCloud humanWorkspace(const HumanRom& r, long samples) {
     const double plane = deg(std::atan2(h.y(), h.x()));
     if (elevation > elevationLimitDeg(r, plane)) continue;
     if (!r.ghAngleMaxDeg.empty()) {
-      const size_t bin = std::min<size_t>(r.ghAngleMaxDeg.size() - 1, static_cast<size_t>(elevation / 10.0));
+      const size_t bin =
+          std::min<size_t>(r.ghAngleMaxDeg.size() - 1, static_cast<size_t>(elevation / 10.0));
       if (deg(poses(i, 0)) > r.ghAngleMaxDeg[bin]) continue;
     }
     kept.push_back(i);
   }
   out.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
-  for (size_t k = 0; k < kept.size(); ++k) out.points.row(static_cast<Eigen::Index>(k)) = wrist.row(kept[k]);
+  for (size_t k = 0; k < kept.size(); ++k)
+    out.points.row(static_cast<Eigen::Index>(k)) = wrist.row(kept[k]);
   out.sampled = samples;
   return out;
 }
@@ -273,9 +281,13 @@ int main(int argc, char** argv) {
   const long nMain = quick ? 100000 : 300000;
 
   // 1. Device volumes against sampling ([PM18] Table 6).
-  fmt::print("## Device volumes against sampling (Table 2 dimensions, Table 4 ranges, elbow 0–145°)\n\n");
-  fmt::print("| variant | sampling | points | R auto mm | concave m³ | convex m³ | paper m³ | time s |\n|---|---|---|---|---|---|---|---|\n");
-  std::vector<workspace::SweepOptions> samplings{grid(15.0), grid(10.0), sobol(100000), sobol(300000)};
+  fmt::print(
+      "## Device volumes against sampling (Table 2 dimensions, Table 4 ranges, elbow 0–145°)\n\n");
+  fmt::print(
+      "| variant | sampling | points | R auto mm | concave m³ | convex m³ | paper m³ | time s "
+      "|\n|---|---|---|---|---|---|---|---|\n");
+  std::vector<workspace::SweepOptions> samplings{grid(15.0), grid(10.0), sobol(100000),
+                                                 sobol(300000)};
   if (!quick) samplings.push_back(sobol(1000000));
   std::map<std::string, std::map<Variant, Measured>> bySampling;
   for (const workspace::SweepOptions& s : samplings)
@@ -285,42 +297,64 @@ int main(int argc, char** argv) {
       const Measured h = hullOf(cloud);
       bySampling[description][v] = h;
       fmt::print("| {} | {} | {} | {:.1f} | {:.4f} | {:.4f} | {:.4f} | {:.1f} |\n", label(v),
-                 description, h.points, h.radius, h.volume, h.convex, kPaperVolume.at(v), h.seconds);
+                 description, h.points, h.radius, h.volume, h.convex, kPaperVolume.at(v),
+                 h.seconds);
       std::fflush(stdout);
     }
-  fmt::print("\n| sampling | coronal / none | transverse / none | (paper 1.314, 1.255) |\n|---|---|---|---|\n");
+  fmt::print(
+      "\n| sampling | coronal / none | transverse / none | (paper 1.314, 1.255) "
+      "|\n|---|---|---|---|\n");
   for (const auto& [name, row] : bySampling)
     fmt::print("| {} | {:.3f} | {:.3f} | |\n", name,
                row.at(Variant::CoronalClavicle).volume / row.at(Variant::NoClavicle).volume,
                row.at(Variant::TransverseClavicle).volume / row.at(Variant::NoClavicle).volume);
 
   // 2. Elbow range.
-  fmt::print("\n## Elbow range (Sobol {} poses)\n\n| elbow | variant | concave m³ | convex m³ |\n|---|---|---|---|\n", nMain);
-  for (auto [lo, hi] : std::vector<std::pair<double, double>>{{0, 90}, {0, 120}, {0, 145}, {0, 160}, {-10, 145}})
+  fmt::print(
+      "\n## Elbow range (Sobol {} poses)\n\n| elbow | variant | concave m³ | convex m³ "
+      "|\n|---|---|---|---|\n",
+      nMain);
+  for (auto [lo, hi] :
+       std::vector<std::pair<double, double>>{{0, 90}, {0, 120}, {0, 145}, {0, 160}, {-10, 145}})
     for (Variant v : kVariants) {
       workspace::SweepOptions o = sobol(nMain);
       o.elbowRangeRad = JointRange{rad(lo), rad(hi)};
       const Measured h = hullOf(sweep(kinematics::table2Model(v), o));
-      fmt::print("| {:.0f}…{:.0f}° | {} | {:.4f} | {:.4f} |\n", lo, hi, label(v), h.volume, h.convex);
+      fmt::print("| {:.0f}…{:.0f}° | {} | {:.4f} | {:.4f} |\n", lo, hi, label(v), h.volume,
+                 h.convex);
       std::fflush(stdout);
     }
 
   // 3. Clavicle (SC) range.
-  fmt::print("\n## Clavicle range (Sobol {} poses, elbow 0–145°)\n\n| SC range | variant | concave m³ | convex m³ |\n|---|---|---|---|\n", nMain);
-  for (auto [lo, hi] : std::vector<std::pair<double, double>>{{-5, 15}, {-5, 25}, {-10, 30}, {0, 40}})
+  fmt::print(
+      "\n## Clavicle range (Sobol {} poses, elbow 0–145°)\n\n| SC range | variant | concave m³ | "
+      "convex m³ |\n|---|---|---|---|\n",
+      nMain);
+  for (auto [lo, hi] :
+       std::vector<std::pair<double, double>>{{-5, 15}, {-5, 25}, {-10, 30}, {0, 40}})
     for (Variant v : {Variant::CoronalClavicle, Variant::TransverseClavicle}) {
       const Measured h = hullOf(sweep(withRange(v, 0, lo, hi), sobol(nMain)));
-      fmt::print("| {:.0f}…{:.0f}° | {} | {:.4f} | {:.4f} |\n", lo, hi, label(v), h.volume, h.convex);
+      fmt::print("| {:.0f}…{:.0f}° | {} | {:.4f} | {:.4f} |\n", lo, hi, label(v), h.volume,
+                 h.convex);
       std::fflush(stdout);
     }
 
   // 4. R.
-  fmt::print("\n## Hull radius R (coronal, Sobol {} poses)\n\n| R mm | volume m³ | boundary pieces | manifold |\n|---|---|---|---|\n", nMain);
+  fmt::print(
+      "\n## Hull radius R (coronal, Sobol {} poses)\n\n| R mm | volume m³ | boundary pieces | "
+      "manifold |\n|---|---|---|---|\n",
+      nMain);
   {
     const Vertices cloud = sweep(kinematics::table2Model(Variant::CoronalClavicle), sobol(nMain));
     const Measured automatic = hullOf(cloud);
-    std::vector<double> radii{automatic.radius * 0.5, automatic.radius, automatic.radius * 2.0,
-                              50.0, 100.0, 200.0, 400.0, 1e7};
+    std::vector<double> radii{automatic.radius * 0.5,
+                              automatic.radius,
+                              automatic.radius * 2.0,
+                              50.0,
+                              100.0,
+                              200.0,
+                              400.0,
+                              1e7};
     std::sort(radii.begin(), radii.end());
     Result<std::vector<workspace::RadiusSample>> s = workspace::sweepHullRadius(cloud, radii);
     for (const workspace::RadiusSample& r : *s)
@@ -331,21 +365,26 @@ int main(int argc, char** argv) {
 
   // 5. The human workspace.
   fmt::print("\n## Human workspace\n\n");
-  const std::optional<ShoulderMeasurements> seth = measureSeth(data / "thoracoscapular-seth2019-trc");
+  const std::optional<ShoulderMeasurements> seth =
+      measureSeth(data / "thoracoscapular-seth2019-trc");
   HumanRom rom;
   if (seth) {
     rom.abductionMaxDeg = seth->abductionMaxDeg;
     rom.flexionMaxDeg = seth->flexionMaxDeg;
     rom.ghAngleMinDeg = seth->ghAngleMinDeg;
     rom.ghAngleMaxDeg = seth->ghAngleMaxDeg;
-    fmt::print("Seth et al. 2019, {} trials: largest humeral elevation {:.1f}° in abduction (plane {:.0f}°), "
-               "{:.1f}° in flexion (plane {:.0f}°); GH angle about IJ from {:.1f}°; highest GH angle per 10° of elevation:",
-               seth->trials, seth->abductionMaxDeg, seth->abductionPlaneDeg, seth->flexionMaxDeg,
-               seth->flexionPlaneDeg, seth->ghAngleMinDeg);
+    fmt::print(
+        "Seth et al. 2019, {} trials: largest humeral elevation {:.1f}° in abduction (plane "
+        "{:.0f}°), "
+        "{:.1f}° in flexion (plane {:.0f}°); GH angle about IJ from {:.1f}°; highest GH angle per "
+        "10° of elevation:",
+        seth->trials, seth->abductionMaxDeg, seth->abductionPlaneDeg, seth->flexionMaxDeg,
+        seth->flexionPlaneDeg, seth->ghAngleMinDeg);
     for (double a : seth->ghAngleMaxDeg) fmt::print(" {:.1f}", a);
     fmt::print("\n\n");
   } else {
-    fmt::print("(Seth et al. 2019 data not found: measured inputs replaced by 150°, no GH motion)\n\n");
+    fmt::print(
+        "(Seth et al. 2019 data not found: measured inputs replaced by 150°, no GH motion)\n\n");
   }
   const long nHuman = quick ? 400000 : 1500000;
   struct HumanCase {
@@ -370,15 +409,20 @@ int main(int argc, char** argv) {
   for (const HumanCase& c : humans) {
     HumanCloud h = humanWorkspace(c.rom, nHuman);
     const Measured v = hullOf(h.points);
-    fmt::print("| {} | {} | {} | {:.1f} | {:.4f} |\n", c.name, h.sampled, h.points.rows(), v.radius, v.volume);
+    fmt::print("| {} | {} | {} | {:.1f} | {:.4f} |\n", c.name, h.sampled, h.points.rows(), v.radius,
+               v.volume);
     std::fflush(stdout);
     humanClouds.push_back(std::move(h.points));
   }
-  fmt::print("\nPaper: 0.2756 m³ ([PM18] Table 6); [C19]: 0.350 m³ free, 0.223 m³ with protraction/retraction held at zero.\n");
+  fmt::print(
+      "\nPaper: 0.2756 m³ ([PM18] Table 6); [C19]: 0.350 m³ free, 0.223 m³ with "
+      "protraction/retraction held at zero.\n");
 
   // 6. P(k) against the first human model ([PM18] Table 7, Fig. 13).
   fmt::print("\n## Fitting index against the human model (Sobol {} device poses)\n\n", nMain);
-  fmt::print("| variant | device m³ | ∩ human m³ (exact) | ∩ columns m³ | P(0) | P(1) | paper P(0) | paper P(1) |\n|---|---|---|---|---|---|---|---|\n");
+  fmt::print(
+      "| variant | device m³ | ∩ human m³ (exact) | ∩ columns m³ | P(0) | P(1) | paper P(0) | "
+      "paper P(1) |\n|---|---|---|---|---|---|---|---|\n");
   workspace::FitOptions fit;
   Result<workspace::WorkspaceSolid> human = workspace::prepareWorkspace(humanClouds.front(), fit);
   if (!human) {
@@ -389,8 +433,8 @@ int main(int argc, char** argv) {
   for (Variant v : kVariants) {
     Result<workspace::WorkspaceSolid> device =
         workspace::prepareWorkspace(sweep(kinematics::table2Model(v), sobol(nMain)), fit);
-    Result<workspace::WorkspaceFit> f = device ? workspace::fitWorkspaces(*human, *device, fit)
-                                               : std::unexpected(device.error());
+    Result<workspace::WorkspaceFit> f =
+        device ? workspace::fitWorkspaces(*human, *device, fit) : std::unexpected(device.error());
     if (!f) {
       fmt::print(stderr, "{}: {}\n", label(v), f.error().message);
       return 1;
@@ -401,13 +445,15 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     curves.push_back({label(v), f->index.p0(), f->index.p1()});
   }
-  fmt::print("\nhuman: {:.4f} m³ (R = {:.1f} mm){}\n", m3(human->volumeMm3()), human->hull.alphaRadiusMm,
-             human->wrapped ? ", wrapped" : "");
+  fmt::print("\nhuman: {:.4f} m³ (R = {:.1f} mm){}\n", m3(human->volumeMm3()),
+             human->hull.alphaRadiusMm, human->wrapped ? ", wrapped" : "");
   if (!plots.empty()) {
     fs::create_directories(plots);
     for (const char* ext : {"svg", "png"}) {
       const fs::path p = plots / fmt::format("reproduction_fig13.{}", ext);
-      if (Status s = workspace::writeFitPlot(p, curves, {.title = "P(k): Table 2 devices against the human model"}); !s)
+      if (Status s = workspace::writeFitPlot(
+              p, curves, {.title = "P(k): Table 2 devices against the human model"});
+          !s)
         fmt::print(stderr, "{}\n", s.error().message);
     }
   }

@@ -31,6 +31,8 @@ struct WorkspaceOptions {
   CommonOptions common;
 };
 
+constexpr long kDefaultSamples = 200000;
+
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
@@ -58,13 +60,14 @@ int runWorkspace(const WorkspaceOptions& o) {
   if (!model) return reportError(model.error(), o.common);
 
   workspace::SweepOptions sweep;
-  if (o.samples > 0) {
-    sweep.sampling = workspace::SweepSampling::QuasiRandom;
-    sweep.samples = o.samples;
-    sweep.sequence = *workspace::parseSequence(o.sequence);
-  } else {
+  if (o.stepDeg > 0.0) {
     sweep.sampling = workspace::SweepSampling::Grid;
-    sweep.gridStepRad = rad(o.stepDeg > 0.0 ? o.stepDeg : 10.0);
+    sweep.gridStepRad = rad(o.stepDeg);
+  } else {
+    // Quasi-random by default: grid clouds defeat the automatic hull radius (docs/workspace.md).
+    sweep.sampling = workspace::SweepSampling::QuasiRandom;
+    sweep.samples = o.samples > 0 ? o.samples : kDefaultSamples;
+    sweep.sequence = *workspace::parseSequence(o.sequence);
   }
   if (!o.elbowDeg.empty()) {
     if (o.elbowDeg.size() != 2)
@@ -113,11 +116,13 @@ void addWorkspaceCommand(CLI::App& app, CommandRunner& runner) {
   cmd->footer(
       "Every joint is swept over its range ([PM18] Table 4 for --table2, or the ranges in\n"
       "PARAMS.json) and the tracked wrist point is collected, in the kinematic base frame\n"
-      "(x lateral toward the arm, y anterior, z up; mm). Sampling: --step DEG puts evenly\n"
-      "spaced samples at most DEG apart on every joint (ends included; default 10°);\n"
-      "--samples N takes N quasi-random poses (Sobol, or --sequence halton) over the box of\n"
-      "ranges, which covers the workspace with far fewer poses than a fine grid. The sampling\n"
-      "is printed with the result: a volume is only meaningful with it.\n"
+      "(x lateral toward the arm, y anterior, z up; mm). Sampling: --samples N (default\n"
+      "200000) takes N quasi-random poses (Sobol, or --sequence halton) over the box of\n"
+      "ranges, which covers the workspace with far fewer poses than a fine grid; --step DEG\n"
+      "puts evenly spaced samples at most DEG apart on every joint (ends included). The\n"
+      "sampling is printed with the result: a volume is only meaningful with it.\n"
+      "A grid's lattice gives Delaunay slivers that defeat 'exofit volume --alpha auto'\n"
+      "(it ends at the convex hull or fails): measure grid clouds with --alpha MM.\n"
       "Variants: none (no clavicle, γ1 fixed), coronal (the paper's design), transverse.\n"
       "--elbow MIN,MAX replaces the elbow range (the paper gives none; default 0,145).\n"
       "Then: exofit volume CLOUD, exofit fit --human HUMAN --device CLOUD.\n"
@@ -130,9 +135,10 @@ void addWorkspaceCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--variant", o->variant, "none, coronal or transverse")
       ->check(CLI::IsMember({"none", "coronal", "transverse"}))
       ->default_str("coronal");
-  auto* step = cmd->add_option("--step", o->stepDeg, "Grid step in degrees (default 10)")
-                   ->check(CLI::Range(0.1, 180.0));
-  cmd->add_option("--samples", o->samples, "Quasi-random poses instead of a grid")
+  auto* step =
+      cmd->add_option("--step", o->stepDeg, "Grid step in degrees instead of quasi-random poses")
+          ->check(CLI::Range(0.1, 180.0));
+  cmd->add_option("--samples", o->samples, "Quasi-random poses (default 200000)")
       ->check(CLI::Range(4L, 50000000L))
       ->excludes(step);
   cmd->add_option("--sequence", o->sequence, "Quasi-random sequence: sobol or halton")

@@ -197,6 +197,13 @@ TEST(CliWorkspace, WorkspaceSweepsTheTable2Model) {
   EXPECT_EQ(parseJson(q.out)["sampling"], "halton 500 poses");
   EXPECT_NEAR(parseJson(q.out)["ranges_deg"]["elbow"][0].get<double>(), 10.0, 1e-9);
 
+  // Without --step or --samples: 200000 Sobol poses (grid clouds defeat the automatic R).
+  const auto d =
+      runCli({"workspace", "--table2", "--out", (dir / "default.ply").string(), "--json"});
+  ASSERT_EQ(d.exitCode, kExitOk) << d.err;
+  EXPECT_EQ(parseJson(d.out)["sampling"], "sobol 200000 poses");
+  EXPECT_TRUE(parseJson(d.out)["grid_samples"].is_null());
+
   // Usage errors: no model, two models, grid and samples together, a bad elbow range.
   EXPECT_EQ(runCli({"workspace", "--out", out}).exitCode, kExitUsage);
   EXPECT_EQ(

@@ -17,8 +17,11 @@ namespace exofit::workspace {
 
 // How a device workspace is sampled and measured.
 struct DeviceWorkspaceOptions {
-  SweepOptions sweep = {};  // grid or quasi-random sampling of the joint ranges
-  FitOptions fit = {};      // hull method and R, solid surface, wrap, column check
+  // Sampling of the joint ranges. Sobol by default: a grid's lattice of cospherical points
+  // gives Delaunay slivers whose circumradii (up to ~10¹³ mm) defeat the automatic R
+  // (docs/workspace.md); with a grid, give fit.hull.alphaRadiusMm.
+  SweepOptions sweep = {.sampling = SweepSampling::QuasiRandom, .samples = 200000};
+  FitOptions fit = {};  // hull method and R, solid surface, wrap, column check
 };
 
 // A device's workspace, ready to be reported and intersected.
