@@ -295,7 +295,8 @@ int main(int argc, char** argv) {
       std::string description;
       const Vertices cloud = sweep(kinematics::table2Model(v), s, &description);
       const Measured h = hullOf(cloud);
-      bySampling[description][v] = h;
+      // The grid's pose count differs between variants: key by the sampling rule alone.
+      bySampling[description.substr(0, description.find(" ("))][v] = h;
       fmt::print("| {} | {} | {} | {:.1f} | {:.4f} | {:.4f} | {:.4f} | {:.1f} |\n", label(v),
                  description, h.points, h.radius, h.volume, h.convex, kPaperVolume.at(v),
                  h.seconds);
