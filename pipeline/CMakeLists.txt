@@ -19,6 +19,7 @@ add_executable(exofit
   cli/cmd_volume.cpp
   cli/cmd_workspace.cpp
   cli/workspace_cli.cpp
+  cli/cmd_subject.cpp
   cli/cmd_fk.cpp
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp

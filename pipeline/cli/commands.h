@@ -11,6 +11,7 @@ void addMocapCommand(CLI::App& app, CommandRunner& runner);
 void addVolumeCommand(CLI::App& app, CommandRunner& runner);
 void addFitCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
+void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 void addParamsCommand(CLI::App& app, CommandRunner& runner);
 void addFkCommand(CLI::App& app, CommandRunner& runner);
 void addSsmCommand(CLI::App& app, CommandRunner& runner);

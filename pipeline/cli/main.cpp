@@ -22,8 +22,9 @@ int main(int argc, char** argv) {
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
        {&cli::addInspectCommand, &cli::addSimulateScanCommand, &cli::addMocapCommand,
-        &cli::addVolumeCommand, &cli::addFitCommand, &cli::addParamsCommand, &cli::addFkCommand,
-        &cli::addSsmCommand, &cli::addWorkspaceCommand})
+        &cli::addVolumeCommand, &cli::addFitCommand, &cli::addSubjectCommand,
+        &cli::addParamsCommand, &cli::addFkCommand, &cli::addSsmCommand,
+        &cli::addWorkspaceCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
