@@ -25,14 +25,20 @@ add_executable(exofit
   cli/part_output.cpp
   cli/ssm_output.cpp
   cli/cmd_landmarks.cpp
+  cli/cmd_fit.cpp
+  cli/cmd_mocap.cpp
   cli/cmd_simulate_scan.cpp
+  cli/cmd_volume.cpp
+  cli/cmd_workspace.cpp
+  cli/workspace_cli.cpp
   cli/cmd_subject.cpp
   cli/cmd_fk.cpp
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp
   cli/kinematics_json.cpp)
 target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::kinematics exofit::landmarks
-                                     exofit::mannequin exofit::cadgen exofit::pipeline
+                                     exofit::workspace exofit::mannequin exofit::cadgen
+                                     exofit::pipeline
                                      exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)

@@ -22,8 +22,10 @@ int main(int argc, char** argv) {
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
        {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addSimulateScanCommand,
+        &cli::addMocapCommand, &cli::addVolumeCommand, &cli::addFitCommand,
         &cli::addSubjectCommand, &cli::addParamsCommand, &cli::addFkCommand,
-        &cli::addSsmCommand, &cli::addCheckCommand, &cli::addCadgenCommand})
+        &cli::addSsmCommand, &cli::addWorkspaceCommand, &cli::addCheckCommand,
+        &cli::addCadgenCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);

@@ -11,6 +11,10 @@ exofit_test(io
     mesh_io_bad_input_test.cpp
     mesh_io_test.cpp
     parts_output_test.cpp
+    mocap_c3d_test.cpp
+    mocap_io_test.cpp
+    mocap_trc_test.cpp
+    mocap_vicon_csv_test.cpp
     params_json_test.cpp
     point_cloud_io_test.cpp
     truth_json_test.cpp

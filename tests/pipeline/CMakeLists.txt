@@ -4,6 +4,7 @@ exofit_test(pipeline
   SOURCES
     cli_check_test.cpp
     cli_inspect_test.cpp
+    cli_workspace_test.cpp
     cli_kinematics_test.cpp
     part_design_test.cpp
     simulate_scan_cli_test.cpp
