@@ -36,6 +36,7 @@ find_package(Threads REQUIRED)
 #   pipeline                   composes the modules; holds the exofit CLI
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(mannequin)
 add_subdirectory(pipeline)
 
 if(EXOFIT_BUILD_TESTS)

@@ -4,4 +4,5 @@ include(GoogleTest)
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(mannequin)
 add_subdirectory(pipeline)

@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# mannequin: virtual subjects with ground truth (parametric mannequin, MakeHuman bodies, scan
+# simulator). OpenVDB and TBB stay private to this module.
+find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenVDB REQUIRED)
+
+exofit_module(mannequin
+  SOURCES
+    src/anthropometry.cpp
+  PUBLIC_DEPS exofit::core
+  PRIVATE_DEPS fmt::fmt OpenVDB::openvdb TBB::tbb)
