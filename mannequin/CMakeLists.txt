@@ -8,5 +8,11 @@ find_package(OpenVDB REQUIRED)
 exofit_module(mannequin
   SOURCES
     src/anthropometry.cpp
+    src/mannequin_anatomy.cpp
+    src/mannequin_measure.cpp
+    src/mannequin_mesher.cpp
+    src/mannequin_model.cpp
+    src/mannequin_sdf.cpp
+    src/mannequin_truth.cpp
   PUBLIC_DEPS exofit::core
   PRIVATE_DEPS fmt::fmt OpenVDB::openvdb TBB::tbb)
