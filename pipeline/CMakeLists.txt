@@ -12,8 +12,9 @@ add_executable(exofit
   cli/main.cpp
   cli/cli_support.cpp
   cli/report_json.cpp
-  cli/cmd_inspect.cpp)
-target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit_pipeline_version
+  cli/cmd_inspect.cpp
+  cli/cmd_mannequin.cpp)
+target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::mannequin exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)
 set_target_properties(exofit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,6 +8,18 @@
 
 namespace exofit::mannequin::detail {
 
+LocalField::LocalField(const ImplicitBody& body, const Vec3& centre, double radiusMm, double bandMm)
+    : body_(&body), centre_(centre), radius_(radiusMm), band_(bandMm) {
+  std::vector<int> all(body.nodes().size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  body.relevantNodes(centre, radiusMm, bandMm, all, nodes_);
+}
+
+double LocalField::operator()(const Vec3& p) const {
+  if ((p - centre_).squaredNorm() > radius_ * radius_) return body_->evaluate(p);
+  return std::clamp(body_->evaluate(p, nodes_), -band_, band_);
+}
+
 std::optional<double> exitDistance(const Field& f, const Vec3& origin, const Vec3& direction,
                                    double maxMm) {
   double v = f(origin);
@@ -21,7 +33,7 @@ std::optional<double> exitDistance(const Field& f, const Vec3& origin, const Vec
     const double vn = f(origin + next * direction);
     if (vn >= 0.0) {
       double lo = t, hi = next;
-      for (int i = 0; i < 60 && hi - lo > 1e-7; ++i) {
+      while (hi - lo > 1e-6) {
         const double mid = 0.5 * (lo + hi);
         (f(origin + mid * direction) < 0.0 ? lo : hi) = mid;
       }
@@ -66,36 +78,47 @@ Section traceSection(const Field& f, const Vec3& centre, const Vec3& normal, int
   return s;
 }
 
-bool silhouetteCovers(const Field& f, double x, double z, double yMin, double yMax) {
-  double y = yMin;
-  while (y <= yMax) {
-    const double v = f(Vec3(x, y, z));
-    if (v < 0.0) return true;
-    y += std::max(v / kLipschitzBound, 0.02);
+LineMinimum minimumAlongY(const Field& f, double x, double z, double yMin, double yMax,
+                          double stopBelow) {
+  LineMinimum best{f(Vec3(x, yMin, z)), yMin};
+  const auto at = [&](double y) { return f(Vec3(x, y, z)); };
+  // Golden-section minimisation of f on [lo, hi] (f is smooth: one minimum per short bracket).
+  const auto refine = [&](double lo, double hi) {
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double a = hi - g * (hi - lo), b = lo + g * (hi - lo), fa = at(a), fb = at(b);
+    for (int i = 0; i < 40 && hi - lo > 1e-7; ++i) {
+      if (fa < fb) {
+        hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = at(a);
+      } else {
+        lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = at(b);
+      }
+    }
+    const double y = 0.5 * (lo + hi), v = at(y);
+    if (v < best.value) best = {v, y};
+  };
+  // March with safe steps; where the field dips to a local minimum near the skin (it may dip
+  // below zero between samples) find that minimum exactly.
+  double y = yMin, v = best.value, yPrev = y, vPrev = INFINITY, vPrev2 = INFINITY;
+  while (y <= yMax && best.value >= stopBelow) {
+    if (v < best.value) best = {v, y};
+    if (v < 0.0) break;
+    if (vPrev < 2.0 && vPrev <= vPrev2 && vPrev <= v)
+      refine(std::max(yMin, yPrev - 1.0), std::min(yMax, yPrev + 1.0));
+    vPrev2 = vPrev;
+    vPrev = v;
+    yPrev = y;
+    y += std::max(v / kLipschitzBound, 0.5);
+    v = at(y);
   }
-  return false;
+  return best;
+}
+
+bool silhouetteCovers(const Field& f, double x, double z, double yMin, double yMax) {
+  return minimumAlongY(f, x, z, yMin, yMax, 0.0).value < 0.0;
 }
 
 double closestAlongY(const Field& f, double x, double z, double yMin, double yMax) {
-  double best = yMin, bestValue = f(Vec3(x, yMin, z));
-  for (double y = yMin; y <= yMax; y += 0.5) {
-    const double v = f(Vec3(x, y, z));
-    if (v < bestValue) {
-      bestValue = v;
-      best = y;
-    }
-  }
-  // Golden-section refinement around the best sample.
-  double lo = best - 0.5, hi = best + 0.5;
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  for (int i = 0; i < 50; ++i) {
-    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    if (f(Vec3(x, a, z)) < f(Vec3(x, b, z)))
-      hi = b;
-    else
-      lo = a;
-  }
-  return 0.5 * (lo + hi);
+  return minimumAlongY(f, x, z, yMin, yMax, -1e300).y;
 }
 
 }  // namespace exofit::mannequin::detail

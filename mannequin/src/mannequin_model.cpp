@@ -35,13 +35,13 @@ struct Measured {
 
 Result<Measured> measure(const detail::Anatomy& all, const detail::Anatomy& trunk,
                          const Anthropometry& m) {
-  const detail::Field f = [&all](const Vec3& p) { return all.body.evaluate(p); };
-  const detail::Field ft = [&trunk](const Vec3& p) { return trunk.body.evaluate(p); };
   const detail::ArmSkeleton& a = all.scanned;
   const Vec3 u = a.distal(), fd = a.forearmDistal();
   Measured out{};
+  // Each girth on the nodes near its section (exact within 150 mm of the skin).
   const auto girth = [&](const Vec3& c, const Vec3& n, const char* what) -> Result<double> {
-    const detail::Section s = detail::traceSection(f, c, n, 360);
+    const detail::LocalField local(all.body, c, 250.0, 150.0);
+    const detail::Section s = detail::traceSection(local.field(), c, n, 180);
     if (!s.complete)
       return fail(ErrorCode::InvalidArgument,
                   fmt::format("the {} cross-section is not closed: the measurements do not make "
@@ -59,14 +59,17 @@ Result<Measured> measure(const detail::Anatomy& all, const detail::Anatomy& trun
   out.wristGirth = *wr;
   // Chest calipers on the trunk alone (ANSUR measures it arms excluded).
   const double z = all.levels.zChest;
+  const detail::LocalField chest(trunk.body, Vec3(0, -0.3 * m.chestDepthMm, z),
+                                 m.chestBreadthMm + 100.0, 400.0);
+  const detail::Field ft = chest.field();
   double breadth = 0.0, front = -1e9, back = 1e9;
-  for (int i = 0; i <= 20; ++i) {
-    const double y = -0.75 * m.chestDepthMm + 0.55 * m.chestDepthMm * i / 20.0;
+  for (int i = 0; i <= 10; ++i) {
+    const double y = -0.75 * m.chestDepthMm + 0.55 * m.chestDepthMm * i / 10.0;
     if (const auto r = detail::exitDistance(ft, Vec3(0, y, z), Vec3::UnitX(), 600.0))
       breadth = std::max(breadth, 2.0 * *r);
   }
-  for (int i = -12; i <= 12; ++i) {
-    const Vec3 c(0.5 * m.chestBreadthMm * i / 12.0 * 0.8, -0.3 * m.chestDepthMm, z);
+  for (int i = -8; i <= 8; ++i) {
+    const Vec3 c(0.5 * m.chestBreadthMm * i / 8.0 * 0.8, -0.3 * m.chestDepthMm, z);
     if (const auto r = detail::exitDistance(ft, c, Vec3::UnitY(), 600.0))
       front = std::max(front, c.y() + *r);
     if (const auto r = detail::exitDistance(ft, c, -Vec3::UnitY(), 600.0))
@@ -79,14 +82,47 @@ Result<Measured> measure(const detail::Anatomy& all, const detail::Anatomy& trun
   out.chestBreadth = breadth;
   out.chestDepth = front - back;
   // Deltoid reach: the farthest lateral skin from the humeral axis over its upper third.
+  const detail::LocalField shoulder(all.body, a.gh, 250.0, 150.0);
   double reach = 0.0;
-  for (int i = 0; i <= 12; ++i) {
-    const Vec3 c = a.gh + (0.35 * m.upperArmLengthMm * i / 12.0) * u;
-    if (const auto r = detail::exitDistance(f, c, a.upperArm.col(0), 400.0))
+  for (int i = 0; i <= 8; ++i) {
+    const Vec3 c = a.gh + (0.35 * m.upperArmLengthMm * i / 8.0) * u;
+    if (const auto r = detail::exitDistance(shoulder.field(), c, a.upperArm.col(0), 400.0))
       reach = std::max(reach, *r);
   }
   out.deltoidReach = reach;
   return out;
+}
+
+// Finds the girth, chest and deltoid scales on the body in the reference pose, so that every
+// pose of one subject shares one shape (its segments turn rigidly about the joint centres).
+Result<detail::Calibration> calibrate(const Anthropometry& m, const detail::ShapeFactors& shape) {
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  const MannequinPose reference{35.0 * kDegToRad, 90.0 * kDegToRad, 10.0 * kDegToRad};
+  detail::Calibration c;
+  const double targetReach = 0.5 * m.bideltoidBreadthMm - detail::armSkeleton(m, 0, 0, 0).gh.x();
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const detail::Anatomy all = detail::buildAnatomy(m, reference, shape, c);
+    const detail::Anatomy trunk =
+        detail::buildAnatomy(m, reference, shape, c, detail::Parts::TrunkOnly);
+    const auto got = measure(all, trunk, m);
+    if (!got) return std::unexpected(got.error());
+    const double ratios[] = {m.upperArmCircumferenceMm / got->upperArmGirth,
+                             m.forearmCircumferenceMm / got->forearmGirth,
+                             m.wristCircumferenceMm / got->wristGirth,
+                             m.chestBreadthMm / got->chestBreadth,
+                             m.chestDepthMm / got->chestDepth,
+                             targetReach / got->deltoidReach};
+    double worst = 0.0;
+    for (double r : ratios) worst = std::max(worst, std::abs(r - 1.0));
+    if (worst < 3e-4) break;
+    c.upperArm *= ratios[0];
+    c.forearm *= ratios[1];
+    c.wrist *= ratios[2];
+    c.chestWidth *= ratios[3];
+    c.chestDepth *= ratios[4];
+    c.deltoid *= ratios[5];
+  }
+  return c;
 }
 
 }  // namespace
@@ -164,41 +200,18 @@ Result<MannequinModel> MannequinModel::build(const MannequinOptions& options) {
   if (auto ok = checkOptions(impl->options); !ok) return std::unexpected(ok.error());
   impl->shape = detail::shapeFactors(options.seed);
   impl->warnings = poseWarnings(options.pose);
-  const Vec3 sc = detail::armSkeleton(m, 0, 0, 0).sc, gh = detail::armSkeleton(m, 0, 0, 0).gh;
+  const Vec3 gh = detail::armSkeleton(m, 0, 0, 0).gh;
   const double acromionOffset = 0.5 * m.biacromialBreadthMm - gh.x();
   if (acromionOffset < -10.0 || acromionOffset > 40.0)
     impl->warnings.push_back(
         fmt::format("the acromion's edge lies {:.0f} mm lateral of the GH centre (usual 5–25 mm): "
                     "clavicle_length {:.0f} mm and biacromial_breadth {:.0f} mm disagree",
                     acromionOffset, m.clavicleLengthMm, m.biacromialBreadthMm));
-  (void)sc;
 
-  // Calibration: scale the girths and chest sizes until the implicit surface measures what was
-  // asked (fixed point; the measures are nearly proportional to their scales).
-  detail::Calibration& c = impl->calibration;
-  const double targetReach = 0.5 * m.bideltoidBreadthMm - gh.x();
-  for (int iteration = 0; iteration < 12; ++iteration) {
-    const detail::Anatomy all = detail::buildAnatomy(m, options.pose, impl->shape, c);
-    const detail::Anatomy trunk =
-        detail::buildAnatomy(m, options.pose, impl->shape, c, detail::Parts::TrunkOnly);
-    const auto got = measure(all, trunk, m);
-    if (!got) return std::unexpected(got.error());
-    const double ratios[] = {m.upperArmCircumferenceMm / got->upperArmGirth,
-                             m.forearmCircumferenceMm / got->forearmGirth,
-                             m.wristCircumferenceMm / got->wristGirth,
-                             m.chestBreadthMm / got->chestBreadth,
-                             m.chestDepthMm / got->chestDepth,
-                             targetReach / got->deltoidReach};
-    double worst = 0.0;
-    for (double r : ratios) worst = std::max(worst, std::abs(r - 1.0));
-    if (worst < 2e-4) break;
-    c.upperArm *= ratios[0];
-    c.forearm *= ratios[1];
-    c.wrist *= ratios[2];
-    c.chestWidth *= ratios[3];
-    c.chestDepth *= ratios[4];
-    c.deltoid *= ratios[5];
-  }
+  auto calibration = calibrate(m, impl->shape);
+  if (!calibration) return std::unexpected(calibration.error());
+  impl->calibration = *calibration;
+  const detail::Calibration& c = impl->calibration;
   impl->anatomy = detail::buildAnatomy(m, options.pose, impl->shape, c);
   impl->mirrored = options.side == Side::Left;
   if (auto ok = detail::computeTruth(*impl); !ok) return std::unexpected(ok.error());

@@ -28,82 +28,106 @@ struct CoronalConstruction {
 std::optional<CoronalConstruction> coronalConstruction(const Field& f, const Anatomy& a,
                                                        const Anthropometry& m) {
   const ArmSkeleton& arm = a.scanned;
-  const double yMin = -1.2 * m.chestDepthMm, yMax = 0.5 * m.chestDepthMm + 400.0;
+  const Eigen::AlignedBox3d box = a.body.bounds();
+  const double yMin = box.min().y(), yMax = box.max().y();
   const auto covered = [&](double x, double z) { return silhouetteCovers(f, x, z, yMin, yMax); };
   const Vec3 u = arm.distal();
-  // The axis point of the humerus at height z (arm lateral of the trunk below GH).
-  const auto armX = [&](double z) { return arm.gh.x() + (z - arm.gh.z()) / u.z() * u.x(); };
-  const double step = 0.25;
-  // Free x samples between the trunk's middle and the arm's axis at height z, near `around`.
-  const auto gap = [&](double z, double lo, double hi) -> std::optional<std::pair<double, double>> {
-    double first = NAN, last = NAN;
-    for (double x = lo; x <= hi; x += step)
-      if (!covered(x, z)) {
-        if (std::isnan(first)) first = x;
-        last = x;
-      } else if (!std::isnan(first)) {
-        break;
-      }
-    if (std::isnan(first)) return std::nullopt;
-    return std::make_pair(first, last);
-  };
   if (u.z() > -0.2) return std::nullopt;  // arm near horizontal: no armpit corner below it
+  // Bisection between a free and a covered x at height z: the silhouette's edge, to `tol` mm.
+  const auto edge = [&](double freeX, double coveredX, double z, double tol) {
+    while (std::abs(freeX - coveredX) > tol) {
+      const double mid = 0.5 * (freeX + coveredX);
+      (covered(mid, z) ? coveredX : freeX) = mid;
+    }
+    return 0.5 * (freeX + coveredX);
+  };
+  // The gap [left, right] at height z around the free x `inside`, its edges searched outward
+  // from `inside` in steps doubling from `hint` (the edges' last distance from it).
+  struct Gap {
+    double left, right;
+  };
+  const auto gapAround = [&](double inside, double z, double reach, double tol, double hintLeft,
+                             double hintRight) -> std::optional<Gap> {
+    if (covered(inside, z)) return std::nullopt;
+    const auto search = [&](double dir, double hint) -> std::optional<double> {
+      double freeX = inside, d = std::max(hint, 0.25);
+      for (;;) {
+        const double x = inside + dir * d;
+        if (covered(x, z)) return edge(freeX, x, z, tol);
+        freeX = x;
+        if ((d *= 2.0) > reach) return std::nullopt;
+      }
+    };
+    const auto l = search(-1.0, hintLeft), r = search(1.0, hintRight);
+    if (!l || !r) return std::nullopt;
+    return Gap{*l, *r};
+  };
+  // A free x between the trunk and the arm at height z, scanning at `step` over [lo, hi].
+  const auto findFree = [&](double lo, double hi, double z, double step) -> std::optional<double> {
+    for (double x = lo; x <= hi; x += step)
+      if (!covered(x, z)) return x;
+    return std::nullopt;
+  };
+  // Start low on the arm, where trunk and arm are surely apart, and walk up the gap.
   double z = arm.gh.z() - 0.75 * m.upperArmLengthMm * -u.z();
-  auto g = gap(z, 0.25 * m.chestBreadthMm, armX(z));
-  if (!g) return std::nullopt;
-  // Walk up while the gap stays open, then bisect its closing height.
-  double zOpen = z;
-  std::pair<double, double> open = *g;
-  for (;;) {
-    const double zNext = zOpen + 1.0;
+  const double armX = arm.gh.x() + (z - arm.gh.z()) / u.z() * u.x();
+  const auto start = findFree(0.25 * m.chestBreadthMm, armX, z, 1.0);
+  if (!start) return std::nullopt;
+  auto gap = gapAround(*start, z, 400.0, 0.05, 1.0, 1.0);
+  if (!gap) return std::nullopt;
+  double zOpen = z, zClosed = NAN;
+  Gap open = *gap;
+  const auto next = [&](double zz, double tol) -> std::optional<Gap> {
+    const double w = open.right - open.left, mid = 0.5 * (open.left + open.right);
+    const double margin = std::max(w, 0.05);
+    const auto x = covered(mid, zz) ? findFree(open.left - margin, open.right + margin, zz,
+                                               (w + 2 * margin) / 16.0)
+                                    : std::optional<double>(mid);
+    if (!x) return std::nullopt;
+    return gapAround(*x, zz, w + 2 * margin + 20.0, tol, *x - open.left, open.right - *x);
+  };
+  // Walk up in 4 mm steps while the gap stays open, then bisect the height where it closes.
+  while (std::isnan(zClosed)) {
+    const double zNext = zOpen + 4.0;
     if (zNext > arm.gh.z()) return std::nullopt;
-    const auto gn = gap(zNext, open.first - 6.0, open.second + 6.0);
-    if (!gn) break;
-    zOpen = zNext;
-    open = *gn;
+    if (const auto g = next(zNext, 0.05)) {
+      zOpen = zNext;
+      open = *g;
+    } else {
+      zClosed = zNext;
+    }
   }
-  double zClosed = zOpen + 1.0;
-  for (int i = 0; i < 30; ++i) {
+  while (zClosed - zOpen > 1e-5) {
     const double mid = 0.5 * (zOpen + zClosed);
-    const auto gm = gap(mid, open.first - 2.0, open.second + 2.0);
-    if (gm) {
+    if (const auto g = next(mid, std::max(0.01 * (open.right - open.left), 1e-5))) {
       zOpen = mid;
-      open = *gm;
+      open = *g;
     } else {
       zClosed = mid;
     }
   }
-  // Refine the apex x at the last open height with a finer scan.
-  double lo = open.first - step, hi = open.second + step, sum = 0.0;
-  int n = 0;
-  for (double x = lo; x <= hi; x += 0.01)
-    if (!covered(x, zOpen)) {
-      sum += x;
-      ++n;
-    }
-  const double x2 = n > 0 ? sum / n : 0.5 * (open.first + open.second);
+  const double w0 = open.right - open.left;
+  const auto fine = gapAround(0.5 * (open.left + open.right), zOpen, 4.0, 1e-6, 0.5 * w0, 0.5 * w0);
+  if (fine) open = *fine;
+  const double x2 = 0.5 * (open.left + open.right);
   CoronalConstruction c;
   c.p2 = Vec3(x2, closestAlongY(f, x2, zOpen, yMin, yMax), zOpen);
-  // L3: from P2 up and 45° toward the shoulder (+x for the right arm).
+  // L3: from P2 up and 45° toward the shoulder (+x for the right arm); P3 where it leaves the
+  // silhouette after entering it.
   const Eigen::Vector2d d(std::sqrt(0.5), std::sqrt(0.5));
+  const auto in = [&](double t) { return covered(x2 + d.x() * t, zOpen + d.y() * t); };
   double t = 0.5;
-  bool entered = false;
-  double tOut = NAN;
-  for (; t < 600.0; t += 0.5) {
-    const bool in = covered(x2 + d.x() * t, zOpen + d.y() * t);
-    if (in) entered = true;
-    if (entered && !in) {
-      double a0 = t - 0.5, a1 = t;
-      for (int i = 0; i < 40; ++i) {
-        const double mid = 0.5 * (a0 + a1);
-        (covered(x2 + d.x() * mid, zOpen + d.y() * mid) ? a0 : a1) = mid;
-      }
-      tOut = 0.5 * (a0 + a1);
-      break;
-    }
+  while (t < 600.0 && !in(t)) t += 0.5;
+  while (t < 600.0 && in(t)) t += 2.0;
+  if (t >= 600.0) return std::nullopt;
+  double a0 = t - 2.0, a1 = t;
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (a0 + a1);
+    (in(mid) ? a0 : a1) = mid;
   }
-  if (std::isnan(tOut)) return std::nullopt;
-  c.p3 = Vec3(x2 + d.x() * tOut, c.p2.y(), zOpen + d.y() * tOut);
+  const double tOut = 0.5 * (a0 + a1);
+  const double x3 = x2 + d.x() * tOut, z3 = zOpen + d.y() * tOut;
+  c.p3 = Vec3(x3, closestAlongY(f, x3, z3, yMin, yMax), z3);
   c.p4a = 0.5 * (c.p2 + c.p3);
   c.p4b = Vec3(c.p2.x(), c.p2.y(), c.p3.z());
   return c;
@@ -142,9 +166,13 @@ Status computeTruth(MannequinModel::Impl& impl) {
   for (const auto* r : {&p1, &plate, &p5, &p6, &p7, &p9, &p10})
     if (!*r) return std::unexpected(r->error());
 
-  const Section ring = traceSection(f, arm.gh + 0.5 * m.upperArmLengthMm * u, u, 720);
-  const Section wrist = traceSection(f, arm.wrist, fd, 720);
-  const Section fore = traceSection(f, arm.elbow + 0.28 * m.forearmLengthMm * fd, fd, 720);
+  const auto section = [&](const Vec3& c, const Vec3& n) {
+    const LocalField local(a.body, c, 250.0, 150.0);
+    return traceSection(local.field(), c, n, 720);
+  };
+  const Section ring = section(arm.gh + 0.5 * m.upperArmLengthMm * u, u);
+  const Section wrist = section(arm.wrist, fd);
+  const Section fore = section(arm.elbow + 0.28 * m.forearmLengthMm * fd, fd);
   if (!ring.complete || !wrist.complete || !fore.complete)
     return fail(ErrorCode::ProcessingFailed, "mannequin truth: an arm cross-section is open");
 
@@ -172,7 +200,8 @@ Status computeTruth(MannequinModel::Impl& impl) {
   t.landmarksMm[LandmarkId::P9] = P(*p9);
   t.landmarksMm[LandmarkId::P10] = P(*p10);
   t.landmarksMm[LandmarkId::P11] = P(arm.elbow);
-  if (const auto cc = coronalConstruction(f, a, m)) {
+  const LocalField armpit(a.body, arm.gh, 600.0, 300.0);
+  if (const auto cc = coronalConstruction(armpit.field(), a, m)) {
     t.landmarksMm[LandmarkId::P2] = P(cc->p2);
     t.landmarksMm[LandmarkId::P3] = P(cc->p3);
     t.pointsMm["P4a_coronal"] = P(cc->p4a);

@@ -7,5 +7,6 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addMannequinCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli

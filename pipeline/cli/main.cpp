@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 2 bad usage, 3 bad input, 4 processing failed.\n"
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
-  for (cli::CommandRegistrar add : {&cli::addInspectCommand}) add(app, runner);
+  for (cli::CommandRegistrar add : {&cli::addInspectCommand, &cli::addMannequinCommand})
+    add(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -2,4 +2,6 @@
 exofit_test(mannequin
   SOURCES
     anthropometry_test.cpp
+    mannequin_test.cpp
+    ../support/mesh_probes.cpp
   DEPS exofit::mannequin)
