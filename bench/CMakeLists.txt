@@ -7,3 +7,8 @@ add_executable(mannequin_render mannequin_render.cpp)
 target_link_libraries(mannequin_render PRIVATE exofit::mannequin opencv_core opencv_imgproc
                                                opencv_imgcodecs fmt::fmt)
 exofit_apply_warnings(mannequin_render)
+
+# Time and peak memory of one mannequin (docs/performance.md).
+add_executable(mannequin_bench mannequin_bench.cpp)
+target_link_libraries(mannequin_bench PRIVATE exofit::mannequin)
+exofit_apply_warnings(mannequin_bench)

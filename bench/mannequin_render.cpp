@@ -247,6 +247,7 @@ int main(int argc, char** argv) {
         {"detail_shoulder_oblique", obliqueView(Vec3(0.5, 0.6, 0.6)),
          t.joints.ghMm - Vec3(60, 0, 30), 140.0},
         {"detail_armpit", views[0], t.joints.ghMm - Vec3(0, 0, 60), 110.0},
+        {"detail_back", views[2], t.pointsMm.at("back_plate") - Vec3(0, 0, 150), 110.0},
         {"detail_elbow", {"", a5.cross(elbowDown), elbowDown, a5}, t.joints.elbowMm, 110.0},
     };
     for (const auto& [name, view, centre, half] : details) {

@@ -16,3 +16,8 @@ exofit_module(mannequin
     src/mannequin_truth.cpp
   PUBLIC_DEPS exofit::core
   PRIVATE_DEPS fmt::fmt OpenVDB::openvdb TBB::tbb)
+# The implicit bodies are evaluated millions of times through Eigen, which unoptimised runs two
+# orders of magnitude slower (a mannequin's model then takes ~45 s instead of 0.3 s), too slow for
+# the Debug + sanitizer suite. Optimise this target in every configuration; the sanitizers still
+# instrument it and -g keeps it debuggable.
+target_compile_options(exofit_mannequin PRIVATE $<$<CONFIG:Debug>:-O2>)

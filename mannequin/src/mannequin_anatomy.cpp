@@ -91,7 +91,6 @@ Loft addTrunk(ImplicitBody& out, const Anthropometry& m, const ShapeFactors& f,
   add(out, loft(Vec3(0, yAxis, 0), M3::Identity(), trunk), 0.0, "trunk");
 
   const auto frontAt = [&](double x, double zz) { return yAxis + trunk.surfaceY(x, zz, true); };
-  const auto backAt = [&](double x, double zz) { return yAxis + trunk.surfaceY(x, zz, false); };
   const double C = m.chestBreadthMm;
   const Vec3 belly = skinPoint(out, Vec3(0, yAxis, -0.26 * H), Vec3::UnitY());
   bump(out, belly, M3::Identity(), Vec3(0.36 * C, 50, 0.09 * H), 6.0 * f.abdomen, "abdomen");
@@ -109,14 +108,11 @@ Loft addTrunk(ImplicitBody& out, const Anthropometry& m, const ShapeFactors& f,
           28.0, "breast");
     }
   }
-  // Spinal furrow between the erector muscles, following the back's midline.
-  const std::vector<double> zs{-0.36 * H, -0.30 * H, -0.24 * H, -0.18 * H,
-                               -0.12 * H, -0.06 * H, -0.01 * H};
-  for (size_t i = 0; i + 1 < zs.size(); ++i)
-    add(out,
-        roundCone(Vec3(0, backAt(0, zs[i]) - 11, zs[i]), 14.0,
-                  Vec3(0, backAt(0, zs[i + 1]) - 11, zs[i + 1]), 14.0),
-        20.0, "spinal furrow", Blend::Subtract);
+  // Spinal furrow between the erector muscles: a shallow groove along the back's midline.
+  std::vector<Vec3> spine;
+  for (double zz = -0.36; zz <= 0.0; zz += 0.03)
+    spine.push_back(skinPoint(out, Vec3(0, yAxis, zz * H), -Vec3::UnitY()));
+  out.add(Node{tube(std::move(spine), 28.0), Blend::Bump, -3.0, "spinal furrow"});
   return trunk;
 }
 
@@ -271,7 +267,7 @@ void addArm(ImplicitBody& out, const Anthropometry& m, const ShapeFactors& f, co
   // flexion axis, the olecranon on the humeral axis A3 beyond the elbow centre.
   const double bony = f.olecranon;
   bump(out, skinPoint(out, e, -lat), ua, Vec3(20, 24, 24), 4.0 * bony, "medial epicondyle");
-  bump(out, skinPoint(out, e, lat), ua, Vec3(18, 22, 22), 3.0 * bony, "lateral epicondyle");
+  bump(out, skinPoint(out, e, lat), ua, Vec3(20, 24, 24), 2.0 * bony, "lateral epicondyle");
   bump(out, skinPoint(out, e, dist), ua, Vec3(24, 24, 24), 5.0 * bony, "olecranon");
 
   // Hand in line with the forearm, palm toward local +x, thumb toward +y: a flattened loft from
@@ -279,15 +275,19 @@ void addArm(ImplicitBody& out, const Anthropometry& m, const ShapeFactors& f, co
   const double L = m.handLengthMm;
   const Vec3& w = arm.wrist;
   const Vec3 palmSide = fa.col(0);
-  const std::vector<double> hs{0.0, 0.15 * L, 0.45 * L, 0.60 * L, 0.85 * L, 1.0 * L};
+  const std::vector<double> hs{0.0, 0.08 * L, 0.20 * L, 0.45 * L, 0.60 * L, 0.85 * L, 1.0 * L};
   Loft hand;
   hand.s0 = 0.02 * L;
   hand.s1 = 0.97 * L;
-  hand.yPos = profile(hs, {1.05 * Rw, 0.21 * L, 0.24 * L, 0.22 * L, 0.19 * L, 0.14 * L});
-  hand.yNeg = profile(hs, {1.00 * Rw, 0.20 * L, 0.22 * L, 0.20 * L, 0.16 * L, 0.11 * L});
-  hand.xPos = profile(hs, {0.74 * Rw, 0.085 * L, 0.08 * L, 0.065 * L, 0.05 * L, 0.04 * L});
-  hand.xNeg = profile(hs, {0.74 * Rw, 0.075 * L, 0.07 * L, 0.06 * L, 0.05 * L, 0.04 * L});
-  hand.exponent = profile({0.0, L}, {2.4, 2.4});
+  hand.yPos = profile(hs, {1.05 * Rw, 0.5 * (1.05 * Rw + 0.21 * L), 0.22 * L, 0.24 * L, 0.22 * L,
+                           0.19 * L, 0.14 * L});
+  hand.yNeg = profile(hs, {1.00 * Rw, 0.5 * (1.00 * Rw + 0.20 * L), 0.21 * L, 0.22 * L, 0.20 * L,
+                           0.16 * L, 0.11 * L});
+  hand.xPos = profile(hs, {0.74 * Rw, 0.5 * (0.74 * Rw + 0.085 * L), 0.085 * L, 0.08 * L, 0.065 * L,
+                           0.05 * L, 0.04 * L});
+  hand.xNeg = profile(hs, {0.74 * Rw, 0.5 * (0.74 * Rw + 0.075 * L), 0.075 * L, 0.07 * L, 0.06 * L,
+                           0.05 * L, 0.04 * L});
+  hand.exponent = profile({0.0, L}, {2.0, 2.0});
   hand.endRounding = 0.035 * L;
   add(out, loft(w, fa, hand), 12.0, "hand");
   add(out,

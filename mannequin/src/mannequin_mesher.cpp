@@ -198,6 +198,7 @@ Result<Mesh> meshMannequin(const MannequinModel& model, double h, const Progress
   if (mesh.empty())
     return fail(ErrorCode::ProcessingFailed, "mannequin: the level set produced no surface");
   if (signedVolume(mesh) < 0.0) mesh.faces.col(1).swap(mesh.faces.col(2));
+  st.triangulateSeconds = seconds(meshStart);
   const ValidationReport report = validateMesh(mesh);
   st.meshSeconds = seconds(meshStart);
   if (progress) progress("mannequin: mesh", 1.0);

@@ -88,6 +88,17 @@ double loftField(const Vec3& p, const Loft& l) {
   return std::min(std::max(u, v), 0.0) + std::sqrt(pu * pu + pv * pv) - e;
 }
 
+// Distance from p to the polyline.
+double polylineDistance(const Vec3& p, const std::vector<Vec3>& pts) {
+  double best = INFINITY;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Vec3 ba = pts[i + 1] - pts[i];
+    const double h = std::clamp((p - pts[i]).dot(ba) / ba.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (p - pts[i] - h * ba).squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
 }  // namespace
 
 double Loft::surfaceY(double x, double s, bool positive) const {
@@ -188,6 +199,8 @@ double Primitive::evaluate(const Vec3& w) const {
       return loftField(placement.toLocal(w), loft);
     case Shape::HalfSpace:
       return placement.toLocal(w).z();
+    case Shape::Tube:
+      return polylineDistance(w, points) - ra;
   }
   return kInf;
 }
@@ -196,6 +209,11 @@ Vec3 Primitive::boundCentre() const {
   switch (shape) {
     case Shape::RoundCone:
       return 0.5 * (a + b);
+    case Shape::Tube: {
+      Eigen::AlignedBox3d box;
+      for (const Vec3& p : points) box.extend(p);
+      return box.center();
+    }
     case Shape::Loft:
       return placement.origin +
              placement.localFromWorld.transpose() * Vec3(0, 0, 0.5 * (loft.s0 + loft.s1));
@@ -223,6 +241,12 @@ double Primitive::boundRadius() const {
     }
     case Shape::HalfSpace:
       return kInf;
+    case Shape::Tube: {
+      const Vec3 c = boundCentre();
+      double r = 0.0;
+      for (const Vec3& p : points) r = std::max(r, (p - c).norm());
+      return r + ra;
+    }
   }
   return kInf;
 }
@@ -231,6 +255,8 @@ double Primitive::bumpWeight(const Vec3& w) const {
   double t = 1.0;
   if (shape == Shape::Ellipsoid) {
     t = placement.toLocal(w).cwiseQuotient(size).norm();
+  } else if (shape == Shape::Tube) {
+    t = polylineDistance(w, points) / ra;
   } else if (shape == Shape::RoundCone) {
     const Vec3 ba = b - a;
     const double h = std::clamp((w - a).dot(ba) / ba.squaredNorm(), 0.0, 1.0);
@@ -247,6 +273,7 @@ Primitive Primitive::mirroredX() const {
   m.placement.localFromWorld = placement.localFromWorld * kMirror;
   m.a = kMirror * a;
   m.b = kMirror * b;
+  for (Vec3& p : m.points) p = kMirror * p;
   return m;
 }
 
@@ -284,6 +311,15 @@ Primitive loft(const Vec3& originMm, const Eigen::Matrix3d& axes, Loft shape) {
   p.shape = Shape::Loft;
   p.placement = Placement::fromAxes(originMm, axes);
   p.loft = std::move(shape);
+  return p;
+}
+
+Primitive tube(std::vector<Vec3> pointsMm, double radiusMm) {
+  assert(pointsMm.size() >= 2);
+  Primitive p;
+  p.shape = Shape::Tube;
+  p.points = std::move(pointsMm);
+  p.ra = radiusMm;
   return p;
 }
 

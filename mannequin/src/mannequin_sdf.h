@@ -55,7 +55,9 @@ struct Loft {
   double surfaceY(double x, double s, bool positive) const;
 };
 
-enum class Shape { Ellipsoid, RoundCone, RoundBox, Loft, HalfSpace };
+// Tube: the union of capsules of radius ra along the polyline `points` (a bump along it has no
+// seams at the joints, unlike a chain of round cones).
+enum class Shape { Ellipsoid, RoundCone, RoundBox, Loft, HalfSpace, Tube };
 
 struct Primitive {
   Shape shape = Shape::Ellipsoid;
@@ -64,6 +66,7 @@ struct Primitive {
   Vec3 a = Vec3::Zero(), b = Vec3::Zero();  // round cone end centres, world mm
   double ra = 1.0, rb = 1.0;                // round cone end radii / round-box edge radius (ra)
   Loft loft;
+  std::vector<Vec3> points;  // Tube polyline, world mm
 
   double evaluate(const Vec3& worldMm) const;
   // A sphere that contains the primitive (mm); HalfSpace has none (radius +inf).
@@ -81,10 +84,11 @@ Primitive roundBox(const Vec3& centreMm, const Eigen::Matrix3d& axes, const Vec3
                    double edgeRadiusMm);
 Primitive loft(const Vec3& originMm, const Eigen::Matrix3d& axes, Loft shape);
 Primitive halfSpace(const Vec3& pointMm, const Vec3& outwardNormal);
+Primitive tube(std::vector<Vec3> pointsMm, double radiusMm);
 
 // How a node combines with everything before it. Bump raises the surface by
 // radiusMm · (1 − smootherstep(t)) inside the primitive's support, t the normalised radius
-// (ellipsoid: |local/radii|, round cone: distance to its axis / local radius): a smooth muscle
+// (ellipsoid: |local/radii|, round cone and tube: distance to the axis / radius): a smooth muscle
 // or bone prominence without the creases a union of a thin solid leaves.
 enum class Blend { Union, Subtract, Intersect, Bump };
 

@@ -94,10 +94,11 @@ class MannequinModel {
 // How the implicit surface was meshed.
 struct MeshingStats {
   double resolutionMm = 0.0;
-  long long activeVoxels = 0;  // narrow-band voxels evaluated into the grid
-  long long evaluations = 0;   // primitive evaluations while filling the grid
-  double fillSeconds = 0.0;    // filling the level set
-  double meshSeconds = 0.0;    // OpenVDB volumeToMesh and triangulation
+  long long activeVoxels = 0;       // narrow-band voxels evaluated into the grid
+  long long evaluations = 0;        // primitive evaluations while filling the grid
+  double fillSeconds = 0.0;         // filling the level set
+  double meshSeconds = 0.0;         // OpenVDB volumeToMesh, triangulation and the closedness check
+  double triangulateSeconds = 0.0;  // of which volumeToMesh and triangulation
 };
 
 // Meshes the model's surface at `resolutionMm` (0.5–3 mm) with OpenVDB. The mesh is closed,
