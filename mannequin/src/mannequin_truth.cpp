@@ -21,15 +21,12 @@ struct CoronalConstruction {
   Vec3 p2, p3, p4a, p4b;
 };
 
-// P2: the apex of the gap between trunk and abducted arm in the coronal projection (the highest
-// point of the outside region between them), on the skin where the antero-posterior line
-// through it touches the body. P3: where L3 (the vertical through P2 turned 45° toward the
-// shoulder) leaves the silhouette. P4 by the spec's readings (a) and (b).
-std::optional<CoronalConstruction> coronalConstruction(const Field& f, const Anatomy& a,
-                                                       const Anthropometry& m) {
+// The apex of the gap between trunk and abducted arm in the projection along y of the body's
+// part with y in [yMin, yMax] (the highest point of the outside region between them), on the
+// skin where the antero-posterior line through it touches the body.
+std::optional<Vec3> armpitApex(const Field& f, const Anatomy& a, const Anthropometry& m,
+                               double yMin, double yMax) {
   const ArmSkeleton& arm = a.scanned;
-  const Eigen::AlignedBox3d box = a.body.bounds();
-  const double yMin = box.min().y(), yMax = box.max().y();
   const auto covered = [&](double x, double z) { return silhouetteCovers(f, x, z, yMin, yMax); };
   const Vec3 u = arm.distal();
   if (u.z() > -0.2) return std::nullopt;  // arm near horizontal: no armpit corner below it
@@ -110,8 +107,21 @@ std::optional<CoronalConstruction> coronalConstruction(const Field& f, const Ana
   const auto fine = gapAround(0.5 * (open.left + open.right), zOpen, 4.0, 1e-6, 0.5 * w0, 0.5 * w0);
   if (fine) open = *fine;
   const double x2 = 0.5 * (open.left + open.right);
+  return Vec3(x2, closestAlongY(f, x2, zOpen, yMin, yMax), zOpen);
+}
+
+// P2: the armpit apex of the whole coronal silhouette. P3: where L3 (the vertical through P2
+// turned 45° toward the shoulder) leaves the silhouette. P4 by the spec's readings (a) and (b).
+std::optional<CoronalConstruction> coronalConstruction(const Field& f, const Anatomy& a,
+                                                       const Anthropometry& m) {
+  const Eigen::AlignedBox3d box = a.body.bounds();
+  const double yMin = box.min().y(), yMax = box.max().y();
+  const auto apex = armpitApex(f, a, m, yMin, yMax);
+  if (!apex) return std::nullopt;
+  const auto covered = [&](double x, double z) { return silhouetteCovers(f, x, z, yMin, yMax); };
+  const double x2 = apex->x(), zOpen = apex->z();
   CoronalConstruction c;
-  c.p2 = Vec3(x2, closestAlongY(f, x2, zOpen, yMin, yMax), zOpen);
+  c.p2 = *apex;
   // L3: from P2 up and 45° toward the shoulder (+x for the right arm); P3 where it leaves the
   // silhouette after entering it.
   const Eigen::Vector2d d(std::sqrt(0.5), std::sqrt(0.5));
@@ -206,6 +216,13 @@ Status computeTruth(MannequinModel::Impl& impl) {
     t.landmarksMm[LandmarkId::P3] = P(cc->p3);
     t.pointsMm["P4a_coronal"] = P(cc->p4a);
     t.pointsMm["P4b_coronal"] = P(cc->p4b);
+    // The same apex for the front and the back half of the body (split at GH's coronal plane):
+    // the corners of the anterior and the posterior axillary folds.
+    const Eigen::AlignedBox3d box = a.body.bounds();
+    if (const auto front = armpitApex(armpit.field(), a, m, arm.gh.y(), box.max().y()))
+      t.pointsMm["anterior_fold_apex"] = P(*front);
+    if (const auto back = armpitApex(armpit.field(), a, m, box.min().y(), arm.gh.y()))
+      t.pointsMm["posterior_fold_apex"] = P(*back);
   } else {
     impl.warnings.push_back(
         "no armpit gap in the coronal silhouette: P2 and P3 are left out of the truth (is the "

@@ -188,6 +188,13 @@ TEST(MannequinModel, LandmarksAndAxesFollowTheirDefinitions) {
     EXPECT_GT(p2.z(), el.z());
     EXPECT_LT(lateralSign(side) * p2.x(), lateralSign(side) * gh.x());
     EXPECT_GT((t.bodyFromMesh * L.at(LandmarkId::P3)).z(), p2.z() + 50.0);
+    // The whole silhouette's corner is the lower of the two folds' corners.
+    const double front = (t.bodyFromMesh * t.pointsMm.at("anterior_fold_apex")).z();
+    const double back = (t.bodyFromMesh * t.pointsMm.at("posterior_fold_apex")).z();
+    EXPECT_LE(p2.z(), std::min(front, back) + 1e-3);
+    EXPECT_GT(p2.z(), std::min(front, back) - 1.0);
+    EXPECT_GT((t.bodyFromMesh * t.pointsMm.at("anterior_fold_apex")).y(), gh.y());
+    EXPECT_LT((t.bodyFromMesh * t.pointsMm.at("posterior_fold_apex")).y(), gh.y());
     // The jugular notch is the body frame's origin.
     EXPECT_LT((t.bodyFromMesh * t.pointsMm.at("jugular_notch")).norm(), 1e-9);
   }
