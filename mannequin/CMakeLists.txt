@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# mannequin: virtual subjects with ground truth (parametric mannequin, MakeHuman bodies, scan
-# simulator). OpenVDB and TBB stay private to this module.
-find_package(fmt REQUIRED)
-find_package(TBB REQUIRED)
+# mannequin: virtual subjects with ground truth (parametric mannequin, MakeHuman bodies) and the
+# scan simulator. CGAL, OpenVDB and TBB stay private to this module, each in few translation units.
+find_package(CGAL REQUIRED)
 find_package(OpenVDB REQUIRED)
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
 
 exofit_module(mannequin
   SOURCES
@@ -14,8 +15,14 @@ exofit_module(mannequin
     src/mannequin_model.cpp
     src/mannequin_sdf.cpp
     src/mannequin_truth.cpp
+    src/ray_caster.cpp
+    src/scan_path.cpp
+    src/scan_mesh_repair.cpp
+    src/scan_noise.cpp
+    src/scan_simulator.cpp
+    src/tsdf_fusion.cpp
   PUBLIC_DEPS exofit::core
-  PRIVATE_DEPS fmt::fmt OpenVDB::openvdb TBB::tbb)
+  PRIVATE_DEPS CGAL::CGAL OpenVDB::openvdb TBB::tbb fmt::fmt)
 # The implicit bodies are evaluated millions of times through Eigen, which unoptimised runs two
 # orders of magnitude slower (a mannequin's model then takes ~45 s instead of 0.3 s), too slow for
 # the Debug + sanitizer suite. Optimise this target in every configuration; the sanitizers still

@@ -3,7 +3,22 @@ exofit_test(mannequin
   SOURCES
     anthropometry_test.cpp
     mannequin_test.cpp
+    ray_caster_test.cpp
+    scan_simulator_contract_test.cpp
     ../support/mesh_probes.cpp
+    ../support/test_meshes.cpp
   DEPS exofit::mannequin)
 # The mesh probes walk every triangle through Eigen: optimise them like the module itself.
 target_compile_options(exofit_mannequin_tests PRIVATE $<$<CONFIG:Debug>:-O2>)
+
+# Whole simulated scans (seconds each in Release, far longer under the sanitizers) and real
+# third-party bodies (skipped without ../shared/data).
+find_package(nlohmann_json 3.11 REQUIRED)
+exofit_test(mannequin_slow
+  SOURCES
+    scan_simulator_test.cpp
+    scan_simulator_makehuman_test.cpp
+    ../support/implicit_bodies.cpp
+    ../support/test_meshes.cpp
+  DEPS exofit::mannequin exofit::io nlohmann_json::nlohmann_json
+  LABELS slow)
