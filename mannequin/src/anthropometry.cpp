@@ -159,9 +159,17 @@ Anthropometry varyAnthropometry(const Anthropometry& body, std::uint64_t seed,
                                 std::span<const std::string> fixedKeys) {
   detail::SeededNormal random(seed, detail::kAnthropometryStream);
   Anthropometry out = body;
+  double sizeZ = 0.0;  // stature's draw, shared by the other heights
   for (const ParameterKey& k : kKeys) {
     // Every key draws, fixed or not, so fixing one key leaves the others' variation unchanged.
-    const double z = random.truncatedNormal(2.5);
+    double z = random.truncatedNormal(2.5);
+    if (k.member == &A::statureMm) sizeZ = z;
+    // The notch and the acromion rise with the body. Drawn independently at 2 % of ~1.4 m, their
+    // difference, which sets the clavicle's slope, would vary by ~40 mm (SD), giving clavicles
+    // from -25 to +8 degrees on a few seeds. Mostly the stature's draw and a quarter their own,
+    // it varies by ~10 mm.
+    if (k.member == &A::suprasternaleHeightMm || k.member == &A::acromialHeightMm)
+      z = std::clamp(0.97 * sizeZ + 0.24 * z, -2.5, 2.5);
     if (std::ranges::find(fixedKeys, std::string(k.key)) != fixedKeys.end()) continue;
     out.*k.member = std::clamp(body.*k.member * (1.0 + 0.02 * z), k.minMm, k.maxMm);
   }

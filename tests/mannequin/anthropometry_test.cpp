@@ -90,5 +90,24 @@ TEST(Anthropometry, SeededVariationIsSmallReproducibleAndRespectsFixedKeys) {
   EXPECT_NE(unfixed.upperArmLengthMm, base.upperArmLengthMm);
 }
 
+TEST(Anthropometry, SeededHeightsRiseTogetherSoTheShoulderStaysNearTheNotch) {
+  const Anthropometry base;
+  const double baseGap = base.acromialHeightMm - base.suprasternaleHeightMm;
+  double sum = 0.0, sum2 = 0.0, statureCorrelation = 0.0;
+  const int n = 400;
+  for (int seed = 1; seed <= n; ++seed) {
+    const Anthropometry v = varyAnthropometry(base, seed, {});
+    const double gap = v.acromialHeightMm - v.suprasternaleHeightMm - baseGap;
+    sum += gap;
+    sum2 += gap * gap;
+    statureCorrelation += (v.statureMm / base.statureMm - 1.0) *
+                          (v.suprasternaleHeightMm / base.suprasternaleHeightMm - 1.0);
+  }
+  const double sd = std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  EXPECT_LT(sd, 15.0);  // independent 2 % draws would give ~40 mm
+  EXPECT_GT(sd, 4.0);   // but the gap still varies
+  EXPECT_GT(statureCorrelation / n / (0.02 * 0.02), 0.8);
+}
+
 }  // namespace
 }  // namespace exofit::mannequin
