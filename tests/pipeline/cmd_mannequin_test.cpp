@@ -2,6 +2,7 @@
 // exofit mannequin, run as a user runs it: the built binary, its exit codes, files and JSON.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
@@ -17,13 +18,11 @@ using test::runCli;
 
 std::vector<std::string> mannequinArgs(const test::TempDir& dir, std::vector<std::string> extra,
                                        const std::string& name = "m") {
-  std::vector<std::string> args{"mannequin",
-                                "--resolution",
-                                "3",
-                                "--out",
-                                (dir / (name + ".ply")).string(),
-                                "--truth",
+  std::vector<std::string> args{"mannequin", "--out", (dir / (name + ".ply")).string(), "--truth",
                                 (dir / (name + ".json")).string()};
+  // A coarse mesh keeps the tests fast, unless the test gives its own (an option may appear once).
+  if (std::ranges::find(extra, "--resolution") == extra.end())
+    args.insert(args.end(), {"--resolution", "3"});
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
