@@ -5,6 +5,7 @@ exofit_test(pipeline
     cli_inspect_test.cpp
     cli_kinematics_test.cpp
     cmd_mannequin_test.cpp
+    samples_test.cpp
     simulate_scan_cli_test.cpp
     ../support/cli_runner.cpp
     ../support/synthetic_subject.cpp
@@ -13,3 +14,12 @@ exofit_test(pipeline
   DEPS exofit::io exofit::kinematics nlohmann_json::nlohmann_json)
 # The tests run the built CLI, so it must exist before they do.
 add_dependencies(exofit_pipeline_tests exofit)
+
+# scripts/make-samples.sh remakes samples/ (three mannequins and their simulated scans): minutes.
+exofit_test(samples
+  SOURCES
+    samples_regeneration_test.cpp
+    ../support/test_files.cpp
+  DEPS exofit::io nlohmann_json::nlohmann_json
+  LABELS slow)
+add_dependencies(exofit_samples_tests exofit)
