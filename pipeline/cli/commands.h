@@ -9,6 +9,7 @@ namespace exofit::cli {
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
 void addMannequinCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
+void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 void addParamsCommand(CLI::App& app, CommandRunner& runner);
 void addFkCommand(CLI::App& app, CommandRunner& runner);
 void addSsmCommand(CLI::App& app, CommandRunner& runner);

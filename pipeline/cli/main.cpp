@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add : {&cli::addInspectCommand, &cli::addMannequinCommand,
-                                     &cli::addSimulateScanCommand, &cli::addParamsCommand,
-                                     &cli::addFkCommand, &cli::addSsmCommand})
+                                     &cli::addSimulateScanCommand, &cli::addSubjectCommand,
+                                     &cli::addParamsCommand, &cli::addFkCommand,
+                                     &cli::addSsmCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
