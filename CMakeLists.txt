@@ -37,6 +37,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(io)
+add_subdirectory(cadgen)
 add_subdirectory(mannequin)
 add_subdirectory(pipeline)
 

@@ -24,11 +24,13 @@ exofit_module(io
     src/mesh_io.cpp
     src/mesh_writers.cpp
     src/off_format.cpp
+    src/parts_json.cpp
     src/params_json.cpp
     src/ply_binary_reader.cpp
     src/point_cloud_io.cpp
     src/point_cloud_text.cpp
     src/stl_binary_reader.cpp
+    src/threemf_assembly.cpp
     src/threemf_io.cpp
     src/truth_json.cpp
     src/vertex_welder.cpp

@@ -8,6 +8,8 @@ namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
 void addMannequinCommand(CLI::App& app, CommandRunner& runner);
+void addCheckCommand(CLI::App& app, CommandRunner& runner);
+void addCadgenCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
 void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 void addParamsCommand(CLI::App& app, CommandRunner& runner);

@@ -2,10 +2,12 @@
 find_package(nlohmann_json 3.11 REQUIRED)
 exofit_test(pipeline
   SOURCES
+    cli_check_test.cpp
     cli_inspect_test.cpp
     cli_kinematics_test.cpp
     cmd_mannequin_test.cpp
     samples_test.cpp
+    part_design_test.cpp
     simulate_scan_cli_test.cpp
     cmd_subject_test.cpp
     ../support/cli_runner.cpp
@@ -13,7 +15,8 @@ exofit_test(pipeline
     ../support/synthetic_subject.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
-  DEPS exofit::io exofit::kinematics exofit::mannequin nlohmann_json::nlohmann_json)
+  DEPS exofit::io exofit::kinematics exofit::mannequin exofit::pipeline exofit::cadgen
+       nlohmann_json::nlohmann_json)
 # The tests run the built CLI, so it must exist before they do.
 add_dependencies(exofit_pipeline_tests exofit)
 
