@@ -66,3 +66,17 @@ add_executable(cadgen_parts_bench cadgen_parts_bench.cpp
 target_include_directories(cadgen_parts_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/cadgen)
 target_link_libraries(cadgen_parts_bench PRIVATE exofit::cadgen)
 exofit_apply_warnings(cadgen_parts_bench)
+
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(fmt REQUIRED)
+
+# mannequin: debug pictures of a mannequin (docs/mannequin.md).
+add_executable(mannequin_render mannequin_render.cpp)
+target_link_libraries(mannequin_render PRIVATE exofit::mannequin opencv_core opencv_imgproc
+                                               opencv_imgcodecs fmt::fmt)
+exofit_apply_warnings(mannequin_render)
+
+# mannequin: time and peak memory of one mannequin (docs/performance.md).
+add_executable(mannequin_bench mannequin_bench.cpp)
+target_link_libraries(mannequin_bench PRIVATE exofit::mannequin)
+exofit_apply_warnings(mannequin_bench)

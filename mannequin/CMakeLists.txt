@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# mannequin: virtual subjects with ground truth and the scan simulator. CGAL, OpenVDB and TBB stay
-# private to this module, each in few translation units. zlib reads MakeHuman's gzipped targets,
-# nlohmann-json its skeleton and weights.
+# mannequin: virtual subjects with ground truth (parametric mannequin, MakeHuman bodies) and the
+# scan simulator. CGAL, OpenVDB and TBB stay private to this module, each in few translation units.
+# zlib reads MakeHuman's gzipped targets, nlohmann-json its skeleton and weights.
 find_package(CGAL REQUIRED)
 find_package(OpenVDB REQUIRED)
 find_package(TBB REQUIRED)
@@ -11,6 +11,13 @@ find_package(ZLIB REQUIRED)
 
 exofit_module(mannequin
   SOURCES
+    src/anthropometry.cpp
+    src/mannequin_anatomy.cpp
+    src/mannequin_measure.cpp
+    src/mannequin_mesher.cpp
+    src/mannequin_model.cpp
+    src/mannequin_sdf.cpp
+    src/mannequin_truth.cpp
     src/makehuman_assets.cpp
     src/makehuman_geometry.cpp
     src/makehuman_morph.cpp
@@ -26,3 +33,8 @@ exofit_module(mannequin
   PUBLIC_DEPS exofit::core
   PRIVATE_DEPS CGAL::CGAL OpenVDB::openvdb TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
                ZLIB::ZLIB)
+# The implicit bodies are evaluated millions of times through Eigen, which unoptimised runs two
+# orders of magnitude slower (a mannequin's model then takes ~45 s instead of 0.3 s), too slow for
+# the Debug + sanitizer suite. Optimise this target in every configuration; the sanitizers still
+# instrument it and -g keeps it debuggable.
+target_compile_options(exofit_mannequin PRIVATE $<$<CONFIG:Debug>:-O2>)

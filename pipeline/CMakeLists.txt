@@ -20,6 +20,7 @@ add_executable(exofit
   cli/cli_support.cpp
   cli/report_json.cpp
   cli/cmd_inspect.cpp
+  cli/cmd_mannequin.cpp
   cli/cmd_check.cpp
   cli/cmd_cadgen.cpp
   cli/part_output.cpp

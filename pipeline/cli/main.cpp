@@ -21,11 +21,11 @@ int main(int argc, char** argv) {
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
   for (cli::CommandRegistrar add :
-       {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addSimulateScanCommand,
-        &cli::addMocapCommand, &cli::addVolumeCommand, &cli::addFitCommand,
-        &cli::addSubjectCommand, &cli::addParamsCommand, &cli::addFkCommand,
-        &cli::addSsmCommand, &cli::addWorkspaceCommand, &cli::addCheckCommand,
-        &cli::addCadgenCommand})
+       {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addMannequinCommand,
+        &cli::addSimulateScanCommand, &cli::addMocapCommand, &cli::addVolumeCommand,
+        &cli::addFitCommand, &cli::addSubjectCommand, &cli::addParamsCommand,
+        &cli::addFkCommand, &cli::addSsmCommand, &cli::addWorkspaceCommand,
+        &cli::addCheckCommand, &cli::addCadgenCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
