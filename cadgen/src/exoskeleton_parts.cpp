@@ -227,7 +227,7 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     addDistalBoss(part, j4, c.o);
     part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
     part.boundsMm = boxAround({s4->pointMm, *end, s4->pointMm + j4.distalTo * s4->outward},
-                              j4.bossRadiusMm + j4.distalLayerMm + c.w + 6.0)
+                              j4.bossRadiusMm + std::max(j4.distalLayerMm, endLayer) + c.w + 6.0)
                         .extend(ringBounds(ring));
     part.skinFitted = true;
     part.notes.push_back(ringNote);

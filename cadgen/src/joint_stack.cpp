@@ -49,7 +49,7 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
   double seatDepth = 0.0;
   // The boss wall around the bore is the part's wall plus the meshing allowance of the shells
   // (offset_shell.h), so that the meshed wall still measures ≥ w.
-  const double wall = o.thicknessMm + 0.2 * o.voxelMm;
+  const double wall = o.thicknessMm + 0.3 * o.voxelMm;
   if (j.pin) {
     j.pinDiameterMm = o.pinDiameterMm;
     j.bossRadiusMm = 0.5 * o.pinDiameterMm + wall;

@@ -5,7 +5,7 @@ namespace exofit::cadgen {
 
 double modelledThicknessMm(const OffsetShellOptions& o) {
   const double allowance =
-      o.meshingAllowanceMm >= 0.0 ? o.meshingAllowanceMm : 0.2 * o.meshing.voxelMm;
+      o.meshingAllowanceMm >= 0.0 ? o.meshingAllowanceMm : 0.3 * o.meshing.voxelMm;
   return o.thicknessMm + allowance;
 }
 

@@ -62,6 +62,21 @@ TEST_F(ExoskeletonParts, EveryPartIsAClosedOrientedManifoldWithoutSelfIntersecti
   }
 }
 
+// The back plate (a skin shell with strap slots and the J1 boss) passes the whole gate and the
+// fit check at the 1 mm voxel of `exofit design`.
+TEST_F(ExoskeletonParts, BackPlatePassesTheGateAndTheFitCheck) {
+  ASSERT_NE(set_, nullptr);
+  ASSERT_FALSE(set_->parts.empty());
+  const PartRecord& r = set_->parts.front().record;
+  ASSERT_EQ(r.name, "back_plate");
+  EXPECT_TRUE(r.gate.passed()) << gateText(r.gate);
+  ASSERT_TRUE(r.gate.minWallMm);
+  EXPECT_GE(*r.gate.minWallMm, 3.0);
+  ASSERT_TRUE(r.fit);
+  EXPECT_TRUE(r.fit->passed) << 100 * r.fit->fractionWithinTolerance << " % within";
+  EXPECT_NEAR(r.fit->meanMm, 2.0, 0.1);
+}
+
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject the links between joint
 // stacks, the ring parts and the cuffs do not yet hold the requested 3 mm wall everywhere and
 // the links do not follow the skin at g ± 0.3 mm (shoulder_link is also two pieces), so this

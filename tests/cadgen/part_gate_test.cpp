@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "exofit/cadgen/implicit_mesher.h"
 #include "test_meshes.h"
 
@@ -90,6 +93,38 @@ TEST(PartGate, NarrowSlitFailsResolutionAsAGap) {
   EXPECT_EQ(outcome(r, GateCriterion::MinimumWall), CheckOutcome::Passed) << gateText(r);
   EXPECT_EQ(outcome(r, GateCriterion::PrinterResolution), CheckOutcome::Failed) << gateText(r);
   EXPECT_NE(r.check(GateCriterion::PrinterResolution)->detail.find("gap"), std::string::npos);
+}
+
+// A hole drilled obliquely (35°) through a plate leaves a knife edge where it breaks out on the
+// acute side: the wall there tends to zero, and the gate says so. Rounding the cut's edges with
+// half the plate's thickness (how cadgen subtracts bores and slots) keeps most of the wall; the
+// blend of two non-orthogonal distances is not a true round, so not all of it (docs/cadgen.md).
+TEST(PartGate, ObliqueHoleKnifeEdgeIsThickenedByRoundedEdges) {
+  const double t = 3.3, tilt = 35.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d axis(std::sin(tilt), 0.0, std::cos(tilt));
+  const auto plate = [t](const Eigen::Vector3d& p) {
+    return cappedCylinderDistance(p, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 14.0,
+                                  -0.5 * t, 0.5 * t);
+  };
+  const auto hole = [axis](const Eigen::Vector3d& p) {
+    return cappedCylinderDistance(p, Eigen::Vector3d::Zero(), axis, 3.0, -20.0, 20.0);
+  };
+  const Eigen::AlignedBox3d bounds(Eigen::Vector3d(-15, -15, -3), Eigen::Vector3d(15, 15, 3));
+  const auto gated = [&](const DistanceFunction& f) {
+    const Result<Mesh> mesh =
+        meshImplicit({.signedDistanceMm = f, .boundsMm = bounds}, {.voxelMm = 0.25});
+    EXPECT_TRUE(mesh) << mesh.error().message;
+    return mesh ? gatePart(*mesh, {.minWallMm = 3.0}) : GateReport{};
+  };
+  const GateReport sharp =
+      gated([&](const Eigen::Vector3d& p) { return subtract(plate(p), hole(p)); });
+  EXPECT_EQ(outcome(sharp, GateCriterion::MinimumWall), CheckOutcome::Failed) << gateText(sharp);
+  ASSERT_TRUE(sharp.minWallMm);
+  EXPECT_LT(*sharp.minWallMm, 1.0);
+  const GateReport rounded =
+      gated([&](const Eigen::Vector3d& p) { return subtractRound(plate(p), hole(p), 0.5 * t); });
+  ASSERT_TRUE(rounded.minWallMm);
+  EXPECT_GT(*rounded.minWallMm, 0.7 * t) << gateText(rounded);
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ struct OffsetShellOptions {
   double thicknessMm = 3.0;          // w: the requested wall
   double borderRadiusMm = -1.0;      // rounding of the rim; < 0: w/2 (a full round)
   double meshingAllowanceMm = -1.0;  // added to w so the meshed wall measures ≥ w;
-                                     // < 0: 0.2 × voxel (see docs/cadgen.md)
+                                     // < 0: 0.3 × voxel (see docs/cadgen.md)
   double fieldSpacingMm = 1.0;       // lattice spacing of the cached skin distance
   MeshingOptions meshing = {};       // voxel size and repair
 };
