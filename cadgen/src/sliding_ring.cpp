@@ -11,10 +11,12 @@ namespace {
 using Vec = Eigen::Vector3d;
 
 // Signed distance of the annulus ρ ∈ [r0, r1], ζ ∈ [z0, z1] about the axis (exact, 2-D box in
-// the (ρ, ζ) half-plane).
-double annulus(double rho, double zeta, double r0, double r1, double z0, double z1) {
-  return combine2d(std::abs(rho - 0.5 * (r0 + r1)) - 0.5 * (r1 - r0),
-                   std::abs(zeta - 0.5 * (z0 + z1)) - 0.5 * (z1 - z0));
+// the (ρ, ζ) half-plane), its four edges rounded with radius `round` (0: sharp).
+double annulus(double rho, double zeta, double r0, double r1, double z0, double z1,
+               double round = 0.0) {
+  const double radial = std::abs(rho - 0.5 * (r0 + r1)) - 0.5 * (r1 - r0);
+  const double axial = std::abs(zeta - 0.5 * (z0 + z1)) - 0.5 * (z1 - z0);
+  return round > 0.0 ? intersectRound(radial, axial, round) : combine2d(radial, axial);
 }
 
 }  // namespace
@@ -41,6 +43,10 @@ DistanceFunction ringPieceDistance(const SlidingRingDesign& d, RingPiece piece) 
   const double rOuter0 = outerRingInnerRadiusMm(d), rOuter1 = outerRingOuterRadiusMm(d);
   const double halfOuter = 0.5 * d.outerWidthMm, halfInner = 0.5 * innerRingWidthMm(d);
   const double c = d.runningClearanceMm;
+  // Sharp convex edges mesh as chamfers whose normals lean toward one face, and the gate's
+  // inward ray from such a face leaves through the other one within a fraction of a voxel
+  // (0.22 mm measured at the split of the inner ring, 1 mm voxel): the convex edges are rounded.
+  const double e = std::max(d.edgeRadiusMm, 0.0);
   return [=](const Vec& p) {
     const Vec v = p - d.centreMm;
     const double zeta = v.dot(d.axis);
@@ -50,13 +56,13 @@ DistanceFunction ringPieceDistance(const SlidingRingDesign& d, RingPiece piece) 
     double body;
     if (outer) {
       // Outer ring with the groove the rib runs in.
-      body = annulus(rho, zeta, rOuter0, rOuter1, -halfOuter, halfOuter);
+      body = annulus(rho, zeta, rOuter0, rOuter1, -halfOuter, halfOuter, e);
       const double groove = annulus(rho, zeta, rOuter0 - 1.0, rOuter0 + d.ribHeightMm + c,
                                     -0.5 * d.ribWidthMm - c, 0.5 * d.ribWidthMm + c);
-      body = subtract(body, groove);
+      body = subtractRound(body, groove, e);
     } else {
       // Inner ring, wider than the outer one, with the rib on its running face.
-      body = annulus(rho, zeta, rInner, rRun, -halfInner, halfInner);
+      body = annulus(rho, zeta, rInner, rRun, -halfInner, halfInner, e);
       const double rib = annulus(rho, zeta, rRun - 1.0, rRun + d.ribHeightMm, -0.5 * d.ribWidthMm,
                                  0.5 * d.ribWidthMm);
       body = unite(body, rib);
@@ -76,7 +82,7 @@ DistanceFunction ringPieceDistance(const SlidingRingDesign& d, RingPiece piece) 
     for (double at : {-1.0, 1.0}) {
       const double along = at * v.dot(cut);
       const double radialBox = std::abs(along - 0.5 * (r0 + r1)) - 0.5 * (r1 - r0);
-      double lug = std::max({radialBox, thick, axial});
+      double lug = intersectRound(intersectRound(radialBox, thick, e), axial, e);
       for (double z : {outer ? 0.0 : -zLug, outer ? 0.0 : zLug}) {
         const Vec centre = d.centreMm + at * holeAt * cut + z * d.axis;
         lug = subtract(lug, cappedCylinderDistance(p, centre, n, 0.5 * d.boltHoleMm,
@@ -86,7 +92,7 @@ DistanceFunction ringPieceDistance(const SlidingRingDesign& d, RingPiece piece) 
       lugs = std::min(lugs, lug);
     }
     const double half = 0.5 * d.splitGapMm - side * across;  // ≤ 0 on this piece's side
-    return std::max(uniteRound(body, lugs, 1.0), half);
+    return intersectRound(uniteRound(body, lugs, 1.0), half, e);
   };
 }
 

@@ -63,18 +63,25 @@ TEST_F(ExoskeletonParts, EveryPartIsAClosedOrientedManifoldWithoutSelfIntersecti
 }
 
 // The back plate (a skin shell with strap slots and the J1 boss) passes the whole gate and the
-// fit check at the 1 mm voxel of `exofit design`.
-TEST_F(ExoskeletonParts, BackPlatePassesTheGateAndTheFitCheck) {
+// fit check at the 1 mm voxel of `exofit design`; so does the outer ring's clamp half (rounded
+// edges, lugs long enough around their bolt holes).
+TEST_F(ExoskeletonParts, BackPlateAndOuterRingClampPassTheGate) {
   ASSERT_NE(set_, nullptr);
-  ASSERT_FALSE(set_->parts.empty());
-  const PartRecord& r = set_->parts.front().record;
-  ASSERT_EQ(r.name, "back_plate");
-  EXPECT_TRUE(r.gate.passed()) << gateText(r.gate);
-  ASSERT_TRUE(r.gate.minWallMm);
-  EXPECT_GE(*r.gate.minWallMm, 3.0);
-  ASSERT_TRUE(r.fit);
-  EXPECT_TRUE(r.fit->passed) << 100 * r.fit->fractionWithinTolerance << " % within";
-  EXPECT_NEAR(r.fit->meanMm, 2.0, 0.1);
+  int found = 0;
+  for (const GeneratedPart& p : set_->parts) {
+    const PartRecord& r = p.record;
+    if (r.name != "back_plate" && r.name != "outer_ring_clamp") continue;
+    ++found;
+    EXPECT_TRUE(r.gate.passed()) << r.name << "\n" << gateText(r.gate);
+    ASSERT_TRUE(r.gate.minWallMm) << r.name;
+    EXPECT_GE(*r.gate.minWallMm, 3.0) << r.name;
+    if (r.name == "back_plate") {
+      ASSERT_TRUE(r.fit);
+      EXPECT_TRUE(r.fit->passed) << 100 * r.fit->fractionWithinTolerance << " % within";
+      EXPECT_NEAR(r.fit->meanMm, 2.0, 0.1);
+    }
+  }
+  EXPECT_EQ(found, 2);
 }
 
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject the links between joint

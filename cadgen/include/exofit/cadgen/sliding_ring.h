@@ -27,6 +27,7 @@ struct SlidingRingDesign {
   double ribWidthMm = 5.0;          // … and axial width
   double splitGapMm = 0.8;          // kerf between the two halves
   double boltHoleMm = 3.4;          // M3 clearance through the lugs
+  double edgeRadiusMm = 1.0;        // rounding of the convex edges (ring faces, split, lugs)
 };
 
 enum class RingPiece {
