@@ -200,8 +200,10 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   ring.innerRadiusMm = l.upperArmHalfThicknessMm + l.ringClearanceMm;
   ring.outerWidthMm = c.o.dimensions.ringWidthMm;
   // The lug's end beyond its bolt hole is a wall like any other: (lug − hole) / 2 ≥ w plus the
-  // meshing allowance (the default 9 mm lug left 2.8 mm around an M3 hole).
-  ring.lugLengthMm = std::max(ring.lugLengthMm, ring.boltHoleMm + 2.0 * (c.w + 0.3 * c.o.voxelMm));
+  // meshing allowance plus the rounding of the hole's edges (the default 9 mm lug left 2.8 mm
+  // around an M3 hole).
+  ring.lugLengthMm = std::max(
+      ring.lugLengthMm, ring.boltHoleMm + 2.0 * (c.w + 0.3 * c.o.voxelMm + ring.edgeRadiusMm));
   const double zOuter = 0.5 * ring.outerWidthMm, zInner = 0.5 * innerRingWidthMm(ring);
   double ringSkinClearance = std::numeric_limits<double>::infinity();
   for (double z : {-zInner, -zOuter, 0.0, zOuter, zInner})

@@ -64,7 +64,7 @@ DistanceFunction ringPieceDistance(const SlidingRingDesign& d, RingPiece piece) 
       // Inner ring, wider than the outer one, with the rib on its running face.
       body = annulus(rho, zeta, rInner, rRun, -halfInner, halfInner, e);
       const double rib = annulus(rho, zeta, rRun - 1.0, rRun + d.ribHeightMm, -0.5 * d.ribWidthMm,
-                                 0.5 * d.ribWidthMm);
+                                 0.5 * d.ribWidthMm, e);
       body = unite(body, rib);
     }
     // Lugs at both cut lines (±cut), one per half: outward of the outer ring within its width;
@@ -85,9 +85,11 @@ DistanceFunction ringPieceDistance(const SlidingRingDesign& d, RingPiece piece) 
       double lug = intersectRound(intersectRound(radialBox, thick, e), axial, e);
       for (double z : {outer ? 0.0 : -zLug, outer ? 0.0 : zLug}) {
         const Vec centre = d.centreMm + at * holeAt * cut + z * d.axis;
-        lug = subtract(lug, cappedCylinderDistance(p, centre, n, 0.5 * d.boltHoleMm,
+        lug = subtractRound(lug,
+                            cappedCylinderDistance(p, centre, n, 0.5 * d.boltHoleMm,
                                                    -d.lugThicknessMm - d.splitGapMm - 1.0,
-                                                   d.lugThicknessMm + d.splitGapMm + 1.0));
+                                                   d.lugThicknessMm + d.splitGapMm + 1.0),
+                            e);
       }
       lugs = std::min(lugs, lug);
     }

@@ -63,14 +63,15 @@ TEST_F(ExoskeletonParts, EveryPartIsAClosedOrientedManifoldWithoutSelfIntersecti
 }
 
 // The back plate (a skin shell with strap slots and the J1 boss) passes the whole gate and the
-// fit check at the 1 mm voxel of `exofit design`; so does the outer ring's clamp half (rounded
+// fit check at the 1 mm voxel of `exofit design`; so do the ring's two clamp halves (rounded
 // edges, lugs long enough around their bolt holes).
-TEST_F(ExoskeletonParts, BackPlateAndOuterRingClampPassTheGate) {
+TEST_F(ExoskeletonParts, BackPlateAndRingClampsPassTheGate) {
   ASSERT_NE(set_, nullptr);
   int found = 0;
   for (const GeneratedPart& p : set_->parts) {
     const PartRecord& r = p.record;
-    if (r.name != "back_plate" && r.name != "outer_ring_clamp") continue;
+    if (r.name != "back_plate" && r.name != "outer_ring_clamp" && r.name != "inner_ring_clamp")
+      continue;
     ++found;
     EXPECT_TRUE(r.gate.passed()) << r.name << "\n" << gateText(r.gate);
     ASSERT_TRUE(r.gate.minWallMm) << r.name;
@@ -81,7 +82,7 @@ TEST_F(ExoskeletonParts, BackPlateAndOuterRingClampPassTheGate) {
       EXPECT_NEAR(r.fit->meanMm, 2.0, 0.1);
     }
   }
-  EXPECT_EQ(found, 2);
+  EXPECT_EQ(found, 3);
 }
 
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject the links between joint
