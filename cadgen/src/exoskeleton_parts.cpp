@@ -66,6 +66,18 @@ LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& cen
   };
 }
 
+// The outward skin normal at skin point `p` (central differences of the signed distance just
+// outside the skin); `fallback` where the difference vanishes.
+Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
+  const Vec q = p + 1.0 * fallback;
+  const double h = 0.5;
+  Vec g;
+  for (int k = 0; k < 3; ++k)
+    g[k] =
+        skin.signedDistanceMm(q + h * Vec::Unit(k)) - skin.signedDistanceMm(q - h * Vec::Unit(k));
+  return g.norm() > 1e-9 ? Vec(g.normalized()) : fallback;
+}
+
 // Strap slots near both ends of a C-band: through the band, along the limb axis.
 void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint,
                   const Vec& axisDir, const Vec& centreDir, double widthMm, double coverageRad,
@@ -76,11 +88,15 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
     const Vec dir = std::cos(at) * centreDir + s * std::sin(at) * side;
     const std::optional<Vec> p = skinAlong(skin, axisPoint, dir);
     if (!p) continue;
-    const Vec tangent = axisDir.cross(dir).normalized();
+    // The slot runs along the skin's normal there, not the radial direction: a limb is not a
+    // circle, and a slot oblique to the band leaves a knife edge on one side.
+    const Vec normal = skinNormal(skin, *p, dir);
+    const Vec tangent = axisDir.cross(normal).normalized();
+    const Vec along = normal.cross(tangent).normalized();
     const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
     if (length <= 4.0) continue;
     part.cuts.push_back(
-        boxCut(*p, axisDir, tangent, dir, Vec(0.5 * length, 0.5 * dims.slotWidthMm, 20.0)));
+        boxCut(*p, along, tangent, normal, Vec(0.5 * length, 0.5 * dims.slotWidthMm, 20.0)));
   }
 }
 
