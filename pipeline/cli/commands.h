@@ -7,5 +7,9 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
+void addParamsCommand(CLI::App& app, CommandRunner& runner);
+void addFkCommand(CLI::App& app, CommandRunner& runner);
+void addSsmCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli
