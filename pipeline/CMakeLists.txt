@@ -8,6 +8,19 @@ configure_file(include/exofit/pipeline/version.h.in
 add_library(exofit_pipeline_version INTERFACE)
 target_include_directories(exofit_pipeline_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+add_subdirectory(report)
+
+# The pipeline library: the design run (stage cache, report) that the CLI commands call.
+exofit_module(pipeline
+  SOURCES
+    src/report_html.cpp
+    src/stage_cache.cpp
+    ${EXOFIT_REPORT_ASSETS_CPP}
+  PUBLIC_DEPS exofit::core
+  PRIVATE_DEPS exofit::io exofit_pipeline_version nlohmann_json::nlohmann_json fmt::fmt)
+set_source_files_properties(${EXOFIT_REPORT_ASSETS_CPP} PROPERTIES GENERATED TRUE)
+add_dependencies(exofit_pipeline exofit_report_assets)
+
 add_executable(exofit
   cli/main.cpp
   cli/cli_support.cpp
@@ -18,7 +31,7 @@ add_executable(exofit
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp
   cli/kinematics_json.cpp)
-target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::kinematics exofit::mannequin
+target_link_libraries(exofit PRIVATE exofit::pipeline exofit::core exofit::io exofit::kinematics exofit::mannequin
                                      exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)

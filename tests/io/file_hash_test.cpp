@@ -31,6 +31,15 @@ TEST(Sha256File, SpansReadChunksAndDiffersOnOneByte) {
   EXPECT_NE(*a, *b);
 }
 
+TEST(Sha256Hex, MatchesTheStandardTestVectorsAndTheFileHash) {
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  test::TempDir dir("exofit_io_hash_bytes");
+  const std::string bytes(100'000, 'z');
+  test::writeBytes(dir / "z.bin", bytes);
+  EXPECT_EQ(sha256Hex(bytes), *sha256File(dir / "z.bin"));
+}
+
 TEST(Sha256File, NamedErrorsForMissingFilesAndFolders) {
   test::TempDir dir("exofit_io_hash_errors");
   EXPECT_EQ(sha256File(dir / "absent").error().code, ErrorCode::FileNotFound);

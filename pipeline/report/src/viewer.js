@@ -75,7 +75,7 @@ export function startViewer(root, data) {
   camera.add(sun);
   scene.add(camera);
 
-  // Everything is drawn in the body frame (z up); the report writes it so.
+  // Everything is drawn in the body frame (z up, mm); the report writes it so.
   const groups = {};
   const pickables = [];
   function group(name) {
@@ -162,7 +162,8 @@ export function startViewer(root, data) {
   const overrides = {};
   const picker = root.querySelector(".override-landmark");
   const status = root.querySelector(".override-status");
-  for (const name of Object.keys(data.landmarks || {})) {
+  for (const [name, lm] of Object.entries(data.landmarks || {})) {
+    if (lm.overridable === false) continue;
     const option = document.createElement("option");
     option.value = option.textContent = name;
     picker.appendChild(option);
@@ -199,7 +200,7 @@ export function startViewer(root, data) {
     const landmarks = {};
     for (const [name, p] of Object.entries(overrides))
       landmarks[name] = new THREE.Vector3().fromArray(p).applyMatrix4(m).toArray();
-    return { ...data.overrideTemplate, landmarks };
+    return { ...data.overrideTemplate, landmarks_mm: landmarks };
   }
   root.querySelector(".override-download").addEventListener("click", () => {
     const blob = new Blob([JSON.stringify(overrideDocument(), null, 1)], { type: "application/json" });
@@ -211,14 +212,21 @@ export function startViewer(root, data) {
     a.remove();
   });
 
+  let frames = 0;
   function animate() {
     requestAnimationFrame(animate);
     controls.update();
     renderer.render(scene, camera);
+    frames += 1;
   }
   animate();
   // A small handle for tests and for people with a console.
   window.exofitViewer = {
+    frames: () => frames,
+    setLayer: (name, visible) => {
+      const box = toggles.querySelector(`input[data-layer="${name}"]`);
+      if (box && box.checked !== visible) box.click();
+    },
     layers: () => Object.fromEntries(Object.entries(groups).map(([k, g]) => [k, g.visible])),
     drawnObjects: () => {
       let n = 0;

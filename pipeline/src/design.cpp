@@ -1,0 +1,240 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// exofit design: stage order, cache, log file and progress. The stages themselves are in
+// design_<stage>.cpp.
+#include "exofit/pipeline/design.h"
+
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <mutex>
+
+#include "design_stages.h"
+#include "exofit/core/atomic_file.h"
+#include "exofit/io/file_hash.h"
+#include "exofit/io/mesh_io.h"
+
+namespace exofit::pipeline {
+
+namespace fs = std::filesystem;
+
+std::string_view designStageName(DesignStage stage) {
+  switch (stage) {
+    case DesignStage::Landmarks: return "landmarks";
+    case DesignStage::Params: return "params";
+    case DesignStage::Workspace: return "workspace";
+    case DesignStage::Parts: return "parts";
+    case DesignStage::Report: return "report";
+  }
+  return "?";
+}
+
+std::string_view stageOutcomeName(StageOutcome outcome) {
+  switch (outcome) {
+    case StageOutcome::Computed: return "computed";
+    case StageOutcome::Reused: return "reused";
+    case StageOutcome::Failed: return "failed";
+    case StageOutcome::NotRun: return "not_run";
+  }
+  return "?";
+}
+
+namespace detail {
+
+Result<const Mesh*> StageContext::scanMm() {
+  if (!scan_) {
+    io::MeshReadOptions read;
+    read.units = options.units;
+    read.requireManifold = false;  // scanner reconstructions often have a few non-manifold edges
+    auto loaded = io::readMesh(options.scan, read);
+    if (!loaded) return std::unexpected(loaded.error());
+    scan_ = std::move(loaded->mesh);
+  }
+  return &*scan_;
+}
+
+}  // namespace detail
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// log.txt: every line of this run with its time, rewritten atomically after each stage so
+// that the file on disk is always whole.
+class RunLog {
+ public:
+  explicit RunLog(fs::path path) : path_(std::move(path)) {}
+  void line(std::string_view level, std::string_view text) {
+    const std::lock_guard lock(mutex_);
+    const auto now = std::chrono::floor<std::chrono::milliseconds>(std::chrono::system_clock::now());
+    text_ += fmt::format("{:%Y-%m-%dT%H:%M:%S}Z {:<7} {}\n", now, level, text);
+  }
+  void flush() {
+    const std::lock_guard lock(mutex_);
+    (void)writeFileAtomically(path_, text_);  // a log that cannot be written must not stop a run
+  }
+
+ private:
+  fs::path path_;
+  std::string text_;
+  std::mutex mutex_;
+};
+
+std::string_view levelName(LogLevel level) {
+  switch (level) {
+    case LogLevel::Debug: return "debug";
+    case LogLevel::Info: return "info";
+    case LogLevel::Warning: return "warning";
+    case LogLevel::Error: return "error";
+  }
+  return "info";
+}
+
+Status checkOptions(const DesignOptions& o) {
+  std::error_code ec;
+  if (!fs::exists(o.scan, ec))
+    return fail(ErrorCode::FileNotFound, fmt::format("{}: no such scan file", o.scan.string()));
+  if (!fs::is_regular_file(o.scan, ec))
+    return fail(ErrorCode::NotARegularFile,
+                fmt::format("{}: is not a regular file", o.scan.string()));
+  if (o.outDir.empty())
+    return fail(ErrorCode::InvalidArgument, "no output folder given (--out DIR)");
+  if (fs::exists(o.outDir, ec) && !fs::is_directory(o.outDir, ec))
+    return fail(ErrorCode::InvalidArgument,
+                fmt::format("{}: exists and is not a folder; give a folder for --out",
+                            o.outDir.string()));
+  for (const fs::path* input : {&o.scan, &o.device, &o.overrides, &o.mocap}) {
+    if (input->empty()) continue;
+    if (!fs::exists(*input, ec))
+      return fail(ErrorCode::FileNotFound, fmt::format("{}: no such file", input->string()));
+    const fs::path absolute = fs::weakly_canonical(*input, ec);
+    const fs::path out = fs::weakly_canonical(o.outDir, ec);
+    const auto [endOut, at] = std::mismatch(out.begin(), out.end(), absolute.begin());
+    if (endOut == out.end())
+      return fail(ErrorCode::InvalidArgument,
+                  fmt::format("{}: an input lies inside the output folder {}; design would "
+                              "overwrite it. Choose another --out",
+                              input->string(), o.outDir.string()));
+  }
+  if (!(o.workspaceGridStepDeg > 0.0 && o.workspaceGridStepDeg <= 45.0))
+    return fail(ErrorCode::InvalidArgument,
+                fmt::format("workspace grid step {}° is outside (0°, 45°]",
+                            o.workspaceGridStepDeg));
+  fs::create_directories(o.outDir, ec);
+  if (ec)
+    return fail(ErrorCode::OutputWriteFailed,
+                fmt::format("{}: cannot create the output folder ({})", o.outDir.string(),
+                            ec.message()));
+  return {};
+}
+
+}  // namespace
+
+Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress& progress) {
+  const auto started = Clock::now();
+  if (Status s = checkOptions(options); !s) return std::unexpected(s.error());
+  auto sha = io::sha256File(options.scan);
+  if (!sha) return std::unexpected(sha.error());
+
+  RunLog runLog(options.outDir / detail::kLogFile);
+  runLog.line("info", fmt::format("exofit design {} -> {}", options.scan.string(),
+                                  options.outDir.string()));
+  runLog.line("info", fmt::format("scan sha256 {}", *sha));
+  // Library warnings go to the log and on to wherever they went before.
+  LogSink previous;
+  previous = setLogSink([&runLog, &previous](LogLevel level, std::string_view message) {
+    runLog.line(levelName(level), message);
+    if (previous) previous(level, message);
+  });
+  struct RestoreSink {
+    LogSink* previous;
+    ~RestoreSink() { setLogSink(*previous); }
+  } restore{&previous};
+
+  detail::StageContext context{.options = options, .outDir = options.outDir, .scanSha256 = *sha};
+  const StageCache cache(options.outDir);
+  DesignResult result;
+
+  using KeyFn = Result<StageKey> (*)(detail::StageContext&);
+  using RunFn = Result<detail::StageOutput> (*)(detail::StageContext&);
+  struct Step {
+    DesignStage stage;
+    KeyFn key;
+    RunFn run;
+  };
+  const Step steps[] = {
+      {DesignStage::Landmarks, &detail::landmarksKey, &detail::runLandmarksStage},
+      {DesignStage::Params, &detail::paramsKey, &detail::runParamsStage},
+      {DesignStage::Workspace, &detail::workspaceKey, &detail::runWorkspaceStage},
+      {DesignStage::Parts, &detail::partsKey, &detail::runPartsStage},
+  };
+
+  auto runStep = [&](DesignStage stage, auto&& keyOf, auto&& runIt) {
+    StageRun run{.stage = stage};
+    const auto t0 = Clock::now();
+    const std::string name(designStageName(stage));
+    context.progress = [&progress, stage](std::string_view, double fraction) {
+      if (progress) progress(stage, std::clamp(fraction, 0.0, 1.0), {});
+    };
+    if (progress) progress(stage, 0.0, {});
+    auto key = keyOf();
+    if (key && options.useCache && cache.isFresh(*key)) {
+      run.outcome = StageOutcome::Reused;
+      run.outputs = cache.recordedOutputs(*key);
+      run.note = "unchanged inputs: reused";
+    } else if (!key) {
+      run.outcome = StageOutcome::Failed;
+      result.failure = key.error();
+    } else {
+      cache.invalidate(name);
+      auto out = runIt();
+      if (!out) {
+        run.outcome = StageOutcome::Failed;
+        result.failure = out.error();
+      } else {
+        run.outcome = StageOutcome::Computed;
+        run.outputs = out->outputs;
+        run.note = out->note;
+        if (Status s = cache.record(*key, out->outputs); !s) {
+          run.outcome = StageOutcome::Failed;
+          result.failure = s.error();
+        }
+      }
+    }
+    run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (run.outcome == StageOutcome::Failed)
+      run.note = fmt::format("{}: {}", errorCodeName(result.failure->code),
+                             result.failure->message);
+    runLog.line(run.outcome == StageOutcome::Failed ? "error" : "info",
+                fmt::format("stage {} {} in {:.2f} s: {}", name, stageOutcomeName(run.outcome),
+                            run.seconds, run.note));
+    runLog.flush();
+    if (progress) progress(stage, 1.0, run.note);
+    result.stages.push_back(std::move(run));
+    return result.stages.back().outcome != StageOutcome::Failed;
+  };
+
+  for (const Step& step : steps) {
+    if (result.failure) {
+      result.stages.push_back(StageRun{.stage = step.stage, .outcome = StageOutcome::NotRun});
+      continue;
+    }
+    runStep(step.stage, [&] { return step.key(context); }, [&] { return step.run(context); });
+  }
+  // The report is written after a failure too: it says what went wrong and shows what exists.
+  result.figures = detail::readFigures(options.outDir);
+  const std::optional<Error> failure = result.failure;
+  result.failure.reset();
+  runStep(DesignStage::Report, [&] { return detail::reportKey(context, result); },
+          [&] { return detail::runReportStage(context, result); });
+  if (!result.failure) result.report = options.outDir / detail::kReportFile;
+  if (failure) result.failure = failure;
+  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  runLog.line(result.failure ? "error" : "info",
+              result.failure ? fmt::format("design failed after {:.2f} s", result.seconds)
+                             : fmt::format("design done in {:.2f} s", result.seconds));
+  runLog.flush();
+  return result;
+}
+
+}  // namespace exofit::pipeline
