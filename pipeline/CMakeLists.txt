@@ -13,6 +13,7 @@ add_subdirectory(report)
 # The pipeline library: the design run (stage cache, report) that the CLI commands call.
 exofit_module(pipeline
   SOURCES
+    src/batch.cpp
     src/report_html.cpp
     src/stage_cache.cpp
     ${EXOFIT_REPORT_ASSETS_CPP}

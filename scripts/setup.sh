@@ -31,7 +31,13 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3-numpy python3-scipy
+  # the report's browser test (headless Chromium, driven by playwright-core)
+  chromium
 )
+# The report viewer is bundled at build time with Node.js tools from the npm registry. A machine
+# that already has node and npm (e.g. from NodeSource) keeps them; otherwise Debian's packages.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -84,8 +84,9 @@ int runDesignCommand(const DesignCommandOptions& o) {
       return;
     }
     if (tty && lines) bar(label, 1.0);
-    if (lines) std::fprintf(stderr, "exofit: %s: %.*s\n", label.c_str(),
-                            static_cast<int>(note.size()), note.data());
+    if (lines)
+      std::fprintf(stderr, "exofit: %s: %.*s\n", label.c_str(), static_cast<int>(note.size()),
+                   note.data());
   };
   auto result = pipeline::runDesign(options, progress);
   if (!result) return reportError(result.error(), o.common);

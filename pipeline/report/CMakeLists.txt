@@ -35,5 +35,5 @@ add_custom_command(
   COMMENT "Embedding the report viewer and style sheet"
   VERBATIM)
 set(EXOFIT_REPORT_ASSETS_CPP ${work}/report_assets.cpp PARENT_SCOPE)
-set(EXOFIT_REPORT_NODE_MODULES ${work}/node_modules PARENT_SCOPE)
+set(EXOFIT_REPORT_NODE_MODULES ${work}/node_modules CACHE INTERNAL "node_modules of the report viewer build")
 add_custom_target(exofit_report_assets DEPENDS ${work}/report_assets.cpp)

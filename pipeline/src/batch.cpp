@@ -28,9 +28,12 @@ using nlohmann::json;
 
 std::string_view batchStatusName(BatchStatus status) {
   switch (status) {
-    case BatchStatus::Ok: return "ok";
-    case BatchStatus::Failed: return "failed";
-    case BatchStatus::Skipped: return "skipped";
+    case BatchStatus::Ok:
+      return "ok";
+    case BatchStatus::Failed:
+      return "failed";
+    case BatchStatus::Skipped:
+      return "skipped";
   }
   return "?";
 }
@@ -75,8 +78,8 @@ std::string trim(std::string s) {
 std::string safeName(const std::string& id) {
   std::string out;
   for (const char c : id)
-    out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c
-                                                                                             : '_';
+    out +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   if (out.empty() || out == "." || out == "..") out = "subject";
   return out;
 }
@@ -110,7 +113,7 @@ Result<std::vector<BatchSubject>> readBatchManifest(const fs::path& manifest) {
     for (auto& f : fields) f = trim(f);
     if (header.empty()) {
       header = fields;
-      static const std::set<std::string> known{"subject", "scan",  "side", "units",
+      static const std::set<std::string> known{"subject", "scan",     "side", "units",
                                                "device",  "override", "mocap"};
       for (const auto& h : header)
         if (!known.contains(h))
@@ -119,9 +122,8 @@ Result<std::vector<BatchSubject>> readBatchManifest(const fs::path& manifest) {
                                   "units, device, override, mocap)",
                                   manifest.string(), number, h));
       if (std::find(header.begin(), header.end(), "scan") == header.end())
-        return fail(ErrorCode::MalformedFile,
-                    fmt::format("{}:{}: the header has no 'scan' column", manifest.string(),
-                                number));
+        return fail(ErrorCode::MalformedFile, fmt::format("{}:{}: the header has no 'scan' column",
+                                                          manifest.string(), number));
       continue;
     }
     if (fields.size() > header.size())
@@ -175,10 +177,10 @@ namespace {
 
 std::vector<std::string> designArguments(const BatchSubject& s, const fs::path& subjectDir,
                                          const BatchOptions& o) {
-  std::vector<std::string> args{o.exofit.string(), "design", s.scan.string(),
-                                "--out",           subjectDir.string(), "--json",
-                                "--quiet",         "--side", s.side,
-                                "--units",         s.units,  "--subject", s.subject};
+  std::vector<std::string> args{
+      o.exofit.string(), "design",    s.scan.string(), "--out", subjectDir.string(),
+      "--json",          "--quiet",   "--side",        s.side,  "--units",
+      s.units,           "--subject", s.subject};
   if (!s.device.empty()) args.insert(args.end(), {"--device", s.device.string()});
   if (!s.overrides.empty()) args.insert(args.end(), {"--override", s.overrides.string()});
   if (!s.mocap.empty()) args.insert(args.end(), {"--mocap", s.mocap.string()});
@@ -242,8 +244,8 @@ void writeSummaries(const fs::path& outDir, const std::vector<BatchOutcome>& out
   index.title = "exofit batch";
   int ok = 0, failed = 0, skipped = 0;
   ReportTable table;
-  table.header = {"subject", "status", "P(0)", "P(1)", "parts", "gate failures", "time s",
-                  "message"};
+  table.header = {"subject", "status",        "P(0)",   "P(1)",
+                  "parts",   "gate failures", "time s", "message"};
   ReportSection section{.id = "subjects", .heading = "Subjects"};
   for (const BatchOutcome& o : outcomes) {
     json doc = json::parse(o.summaryJson, nullptr, false);
@@ -265,15 +267,15 @@ void writeSummaries(const fs::path& outDir, const std::vector<BatchOutcome>& out
         csvField(o.subject.subject), batchStatusName(o.status), o.exitCode, o.errorCode,
         csvField(o.message), f.value("side", ""), dAt(0), dAt(1), dAt(2), dAt(3), num("t_mm"),
         f.value("landmark_status", ""), num("p0"), num("p1"), num("human_volume_m3"),
-        num("device_volume_m3"), num("part_count"), num("gate_failures"),
-        stageSeconds["landmarks"], stageSeconds["params"], stageSeconds["workspace"],
-        stageSeconds["parts"], stageSeconds["report"], o.seconds, reportRel);
+        num("device_volume_m3"), num("part_count"), num("gate_failures"), stageSeconds["landmarks"],
+        stageSeconds["params"], stageSeconds["workspace"], stageSeconds["parts"],
+        stageSeconds["report"], o.seconds, reportRel);
     (o.status == BatchStatus::Ok ? ok : o.status == BatchStatus::Failed ? failed : skipped) += 1;
     table.rows.push_back({o.subject.subject, std::string(batchStatusName(o.status)),
                           f.contains("p0") ? fmt::format("{:.2f}", f["p0"].get<double>()) : "",
                           f.contains("p1") ? fmt::format("{:.2f}", f["p1"].get<double>()) : "",
-                          num("part_count"), num("gate_failures"),
-                          fmt::format("{:.1f}", o.seconds), o.message});
+                          num("part_count"), num("gate_failures"), fmt::format("{:.1f}", o.seconds),
+                          o.message});
     table.rowStatus.push_back(o.status == BatchStatus::Failed ? 3 : 1);
     if (!reportRel.empty())
       section.links.push_back({.label = o.subject.subject + ": report", .href = reportRel});

@@ -20,21 +20,30 @@ namespace fs = std::filesystem;
 
 std::string_view designStageName(DesignStage stage) {
   switch (stage) {
-    case DesignStage::Landmarks: return "landmarks";
-    case DesignStage::Params: return "params";
-    case DesignStage::Workspace: return "workspace";
-    case DesignStage::Parts: return "parts";
-    case DesignStage::Report: return "report";
+    case DesignStage::Landmarks:
+      return "landmarks";
+    case DesignStage::Params:
+      return "params";
+    case DesignStage::Workspace:
+      return "workspace";
+    case DesignStage::Parts:
+      return "parts";
+    case DesignStage::Report:
+      return "report";
   }
   return "?";
 }
 
 std::string_view stageOutcomeName(StageOutcome outcome) {
   switch (outcome) {
-    case StageOutcome::Computed: return "computed";
-    case StageOutcome::Reused: return "reused";
-    case StageOutcome::Failed: return "failed";
-    case StageOutcome::NotRun: return "not_run";
+    case StageOutcome::Computed:
+      return "computed";
+    case StageOutcome::Reused:
+      return "reused";
+    case StageOutcome::Failed:
+      return "failed";
+    case StageOutcome::NotRun:
+      return "not_run";
   }
   return "?";
 }
@@ -66,7 +75,8 @@ class RunLog {
   explicit RunLog(fs::path path) : path_(std::move(path)) {}
   void line(std::string_view level, std::string_view text) {
     const std::lock_guard lock(mutex_);
-    const auto now = std::chrono::floor<std::chrono::milliseconds>(std::chrono::system_clock::now());
+    const auto now =
+        std::chrono::floor<std::chrono::milliseconds>(std::chrono::system_clock::now());
     text_ += fmt::format("{:%Y-%m-%dT%H:%M:%S}Z {:<7} {}\n", now, level, text);
   }
   void flush() {
@@ -82,10 +92,14 @@ class RunLog {
 
 std::string_view levelName(LogLevel level) {
   switch (level) {
-    case LogLevel::Debug: return "debug";
-    case LogLevel::Info: return "info";
-    case LogLevel::Warning: return "warning";
-    case LogLevel::Error: return "error";
+    case LogLevel::Debug:
+      return "debug";
+    case LogLevel::Info:
+      return "info";
+    case LogLevel::Warning:
+      return "warning";
+    case LogLevel::Error:
+      return "error";
   }
   return "info";
 }
@@ -100,9 +114,9 @@ Status checkOptions(const DesignOptions& o) {
   if (o.outDir.empty())
     return fail(ErrorCode::InvalidArgument, "no output folder given (--out DIR)");
   if (fs::exists(o.outDir, ec) && !fs::is_directory(o.outDir, ec))
-    return fail(ErrorCode::InvalidArgument,
-                fmt::format("{}: exists and is not a folder; give a folder for --out",
-                            o.outDir.string()));
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("{}: exists and is not a folder; give a folder for --out", o.outDir.string()));
   for (const fs::path* input : {&o.scan, &o.device, &o.overrides, &o.mocap}) {
     if (input->empty()) continue;
     if (!fs::exists(*input, ec))
@@ -117,14 +131,14 @@ Status checkOptions(const DesignOptions& o) {
                               input->string(), o.outDir.string()));
   }
   if (!(o.workspaceGridStepDeg > 0.0 && o.workspaceGridStepDeg <= 45.0))
-    return fail(ErrorCode::InvalidArgument,
-                fmt::format("workspace grid step {}° is outside (0°, 45°]",
-                            o.workspaceGridStepDeg));
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("workspace grid step {}° is outside (0°, 45°]", o.workspaceGridStepDeg));
   fs::create_directories(o.outDir, ec);
   if (ec)
-    return fail(ErrorCode::OutputWriteFailed,
-                fmt::format("{}: cannot create the output folder ({})", o.outDir.string(),
-                            ec.message()));
+    return fail(
+        ErrorCode::OutputWriteFailed,
+        fmt::format("{}: cannot create the output folder ({})", o.outDir.string(), ec.message()));
   return {};
 }
 
@@ -203,8 +217,8 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
     }
     run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (run.outcome == StageOutcome::Failed)
-      run.note = fmt::format("{}: {}", errorCodeName(result.failure->code),
-                             result.failure->message);
+      run.note =
+          fmt::format("{}: {}", errorCodeName(result.failure->code), result.failure->message);
     runLog.line(run.outcome == StageOutcome::Failed ? "error" : "info",
                 fmt::format("stage {} {} in {:.2f} s: {}", name, stageOutcomeName(run.outcome),
                             run.seconds, run.note));
@@ -219,14 +233,16 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
       result.stages.push_back(StageRun{.stage = step.stage, .outcome = StageOutcome::NotRun});
       continue;
     }
-    runStep(step.stage, [&] { return step.key(context); }, [&] { return step.run(context); });
+    runStep(
+        step.stage, [&] { return step.key(context); }, [&] { return step.run(context); });
   }
   // The report is written after a failure too: it says what went wrong and shows what exists.
   result.figures = detail::readFigures(options.outDir);
   const std::optional<Error> failure = result.failure;
   result.failure.reset();
-  runStep(DesignStage::Report, [&] { return detail::reportKey(context, result); },
-          [&] { return detail::runReportStage(context, result); });
+  runStep(
+      DesignStage::Report, [&] { return detail::reportKey(context, result); },
+      [&] { return detail::runReportStage(context, result); });
   if (!result.failure) result.report = options.outDir / detail::kReportFile;
   if (failure) result.failure = failure;
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();

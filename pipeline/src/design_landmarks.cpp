@@ -66,12 +66,11 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
   for (const auto& picture : found->pictures)
     out.outputs.push_back(fs::path(kLandmarkPicturesDir) / picture.name);
   const LandmarkResult& r = found->result;
-  out.note = fmt::format("{} arm, {} landmarks, status {}, confidence {:.2f}{}",
-                         sideName(r.frame.side), r.landmarks.size(),
-                         detectionStatusName(r.status), r.overallConfidence,
-                         overrides.positionsMm.empty()
-                             ? ""
-                             : fmt::format(", {} overridden", overrides.positionsMm.size()));
+  out.note = fmt::format(
+      "{} arm, {} landmarks, status {}, confidence {:.2f}{}", sideName(r.frame.side),
+      r.landmarks.size(), detectionStatusName(r.status), r.overallConfidence,
+      overrides.positionsMm.empty() ? ""
+                                    : fmt::format(", {} overridden", overrides.positionsMm.size()));
   return out;
 }
 

@@ -107,14 +107,16 @@ void addScanAndLandmarks(StageContext& c, const Folder& f, ReportDocument& doc) 
     doc.meshes.push_back(std::move(m));
   }
   for (const auto& [id, l] : r.landmarks) {
-    doc.markers.push_back(ReportMarker{.name = std::string(landmarkName(id)),
-                                       .positionMm = bodyFromScan * l.positionMm,
-                                       .color = l.source == LandmarkSource::Override ? "#ff7f0e"
-                                                                                     : kLandmarkColor});
+    doc.markers.push_back(
+        ReportMarker{.name = std::string(landmarkName(id)),
+                     .positionMm = bodyFromScan * l.positionMm,
+                     .color = l.source == LandmarkSource::Override ? "#ff7f0e" : kLandmarkColor});
   }
-  const std::pair<const char*, const Axis*> axes[] = {
-      {"A1", &r.axes.a1}, {"A2", &r.axes.a2}, {"A3", &r.axes.a3},
-      {"A4", &r.axes.a4}, {"A5", &r.axes.a5}};
+  const std::pair<const char*, const Axis*> axes[] = {{"A1", &r.axes.a1},
+                                                      {"A2", &r.axes.a2},
+                                                      {"A3", &r.axes.a3},
+                                                      {"A4", &r.axes.a4},
+                                                      {"A5", &r.axes.a5}};
   for (const auto& [name, axis] : axes)
     doc.axes.push_back(ReportAxis{.name = name,
                                   .pointMm = bodyFromScan * axis->pointMm,
@@ -189,8 +191,10 @@ ReportSection landmarksSection(const Folder& f) {
   ReportTable a{.caption = "Axes (scan frame): point mm, unit direction",
                 .header = {"axis", "joint", "point", "direction"}};
   const std::tuple<const char*, const char*, const Axis*> axes[] = {
-      {"A1", "clavicle (SC)", &r.axes.a1},        {"A2", "abduction", &r.axes.a2},
-      {"A3", "humeral rotation (ring)", &r.axes.a3}, {"A4", "flexion", &r.axes.a4},
+      {"A1", "clavicle (SC)", &r.axes.a1},
+      {"A2", "abduction", &r.axes.a2},
+      {"A3", "humeral rotation (ring)", &r.axes.a3},
+      {"A4", "flexion", &r.axes.a4},
       {"A5", "elbow", &r.axes.a5}};
   for (const auto& [name, what, axis] : axes)
     a.rows.push_back({name, what,
@@ -276,9 +280,9 @@ ReportSection workspaceSection(const Folder& f) {
   }
   const json& fit = *f.fit;
   const json human = fit.value("human", json::object());
-  s.paragraphs.push_back(fmt::format(
-      "Human workspace: {} ({} points, {}). Volume {:.4f} m³.", human.value("description", ""),
-      human.value("points", 0), human.value("sampling", ""), human.value("volume_m3", 0.0)));
+  s.paragraphs.push_back(fmt::format("Human workspace: {} ({} points, {}). Volume {:.4f} m³.",
+                                     human.value("description", ""), human.value("points", 0),
+                                     human.value("sampling", ""), human.value("volume_m3", 0.0)));
   s.paragraphs.push_back(
       "P(k) = (1 − k)·|R ∩ M|/|R| + k·|R ∩ M|/|M| ([PM18] eq. 1): P(0) is the share of the "
       "person's workspace the device lets them reach, P(1) the share of the device's workspace "
@@ -288,12 +292,12 @@ ReportSection workspaceSection(const Folder& f) {
                            "∩ check m³ (columns)", "P(0)", "P(1)", "hull R mm"}};
   const std::string selected = fit.value("selected_variant", "");
   for (const json& d : fit.value("devices", json::array())) {
-    t.rows.push_back({d.value("variant", "") + (d.value("variant", "") == selected ? " (this device)" : ""),
-                      d.value("sampling", ""), fmt::format("{:.4f}", d.value("volume_m3", 0.0)),
-                      fmt::format("{:.4f}", d.value("intersection_m3", 0.0)),
-                      fmt::format("{:.4f}", d.value("intersection_check_m3", 0.0)),
-                      fixed2(d.value("p0", 0.0)), fixed2(d.value("p1", 0.0)),
-                      mm(d.value("hull_radius_mm", 0.0))});
+    t.rows.push_back(
+        {d.value("variant", "") + (d.value("variant", "") == selected ? " (this device)" : ""),
+         d.value("sampling", ""), fmt::format("{:.4f}", d.value("volume_m3", 0.0)),
+         fmt::format("{:.4f}", d.value("intersection_m3", 0.0)),
+         fmt::format("{:.4f}", d.value("intersection_check_m3", 0.0)), fixed2(d.value("p0", 0.0)),
+         fixed2(d.value("p1", 0.0)), mm(d.value("hull_radius_mm", 0.0))});
     t.rowStatus.push_back(d.value("variant", "") == selected ? 1 : 0);
   }
   s.tables.push_back(std::move(t));
@@ -382,8 +386,8 @@ ReportSection partsSection(const Folder& f) {
                                : std::string("none"))}};
     s.tables.push_back(std::move(m));
   }
-  s.links.push_back({.label = kAssemblyFile, .href = kAssemblyFile,
-                     .note = "every part in place, mm (3MF)"});
+  s.links.push_back(
+      {.label = kAssemblyFile, .href = kAssemblyFile, .note = "every part in place, mm (3MF)"});
   return s;
 }
 
@@ -400,8 +404,8 @@ ReportSection filesSection(const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   for (const fs::path& rel : files)
-    s.links.push_back({.label = rel.generic_string(), .href = rel.generic_string(),
-                       .note = fileSize(dir / rel)});
+    s.links.push_back(
+        {.label = rel.generic_string(), .href = rel.generic_string(), .note = fileSize(dir / rel)});
   return s;
 }
 
@@ -428,8 +432,9 @@ Result<StageKey> reportKey(StageContext& c, const DesignResult& soFar) {
 Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
   const Folder f = readFolder(c.outDir);
   ReportDocument doc;
-  const std::string subject =
-      f.params && !f.params->subjectId.empty() ? f.params->subjectId : c.options.scan.stem().string();
+  const std::string subject = f.params && !f.params->subjectId.empty()
+                                  ? f.params->subjectId
+                                  : c.options.scan.stem().string();
   doc.title = fmt::format("exofit design: {}", subject);
   doc.subtitle = fmt::format("scan {} (sha256 {}…) · exofit {}", c.options.scan.filename().string(),
                              c.scanSha256.substr(0, 12), kVersion);
@@ -440,14 +445,14 @@ Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
   const DesignFigures figures = readFigures(c.outDir);
   if (failed) {
     doc.status = 3;
-    doc.statusText = fmt::format("Stopped at the {} stage: {}", designStageName(failed->stage),
-                                 failed->note);
+    doc.statusText =
+        fmt::format("Stopped at the {} stage: {}", designStageName(failed->stage), failed->note);
   } else {
     doc.status = figures.gateFailures > 0 || figures.landmarkStatus != "ok" ? 2 : 1;
     doc.statusText = fmt::format(
         "{} arm · landmarks {} · P(0) {:.2f}, P(1) {:.2f} · {} parts, {} failing the print gate",
-        figures.side, figures.landmarkStatus == "ok" ? "found" : "found, some doubtful",
-        figures.p0, figures.p1, figures.partCount, figures.gateFailures);
+        figures.side, figures.landmarkStatus == "ok" ? "found" : "found, some doubtful", figures.p0,
+        figures.p1, figures.partCount, figures.gateFailures);
   }
   addScanAndLandmarks(c, f, doc);
   if (f.landmarks) {

@@ -31,20 +31,20 @@ inline constexpr const char* kLogFile = "log.txt";
 // What every stage can see.
 struct StageContext {
   const DesignOptions& options;
-  std::filesystem::path outDir;
-  std::string scanSha256;
-  ProgressCallback progress;  // fraction of the current stage
+  std::filesystem::path outDir = {};
+  std::string scanSha256 = {};
+  ProgressCallback progress = {};  // fraction of the current stage
 
   // The scan in mm (read once, on first use). Errors: as io::readMesh.
   Result<const Mesh*> scanMm();
 
-  std::optional<Mesh> scan_;
+  std::optional<Mesh> scan_ = {};
 };
 
 // What a stage produced.
 struct StageOutput {
-  std::vector<std::filesystem::path> outputs;  // relative to the output folder
-  std::string note;                            // one line for the log and the progress display
+  std::vector<std::filesystem::path> outputs = {};  // relative to the output folder
+  std::string note = {};                            // one line for the log and the progress display
 };
 
 Result<StageKey> landmarksKey(StageContext& context);

@@ -21,8 +21,8 @@
 namespace exofit::pipeline::detail {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using kinematics::Variant;
+using nlohmann::json;
 
 namespace {
 
@@ -76,9 +76,12 @@ Status writeCloud(const fs::path& path, const Vertices& pointsScan) {
 
 std::string variantLabel(Variant v) {
   switch (v) {
-    case Variant::NoClavicle: return "no clavicle";
-    case Variant::CoronalClavicle: return "coronal clavicle";
-    case Variant::TransverseClavicle: return "transverse clavicle";
+    case Variant::NoClavicle:
+      return "no clavicle";
+    case Variant::CoronalClavicle:
+      return "coronal clavicle";
+    case Variant::TransverseClavicle:
+      return "transverse clavicle";
   }
   return "?";
 }
@@ -105,9 +108,9 @@ Result<StageOutput> runWorkspaceStage(StageContext& c) {
   std::error_code ec;
   fs::create_directories(c.outDir / kWorkspaceDir, ec);
   if (ec)
-    return fail(ErrorCode::OutputWriteFailed,
-                fmt::format("{}: cannot create ({})", (c.outDir / kWorkspaceDir).string(),
-                            ec.message()));
+    return fail(
+        ErrorCode::OutputWriteFailed,
+        fmt::format("{}: cannot create ({})", (c.outDir / kWorkspaceDir).string(), ec.message()));
 
   workspace::DeviceWorkspaceOptions options;
   options.sweep.gridStepRad = radians(c.options.workspaceGridStepDeg);
@@ -139,16 +142,15 @@ Result<StageOutput> runWorkspaceStage(StageContext& c) {
     if (!solid) return std::unexpected(withContext(solid.error(), "human workspace"));
     humanSolid = std::move(*solid);
     human = {{"source", "mocap"},
-             {"description",
-              fmt::format("motion capture {} (marker set {}; {} of {} frames kept)",
-                          c.options.mocap.filename().string(), preset->name,
-                          cloud->cloud.size(), cloud->framesTotal)},
+             {"description", fmt::format("motion capture {} (marker set {}; {} of {} frames kept)",
+                                         c.options.mocap.filename().string(), preset->name,
+                                         cloud->cloud.size(), cloud->framesTotal)},
              {"sampling", fmt::format("{} frames", cloud->cloud.size())}};
   } else {
     DeviceConfig humanDevice = params->device;
     humanDevice.jointRanges = humanReferenceRanges();
-    auto model = workspace::computeDeviceWorkspace(*params, humanDevice, Variant::CoronalClavicle,
-                                                   options);
+    auto model =
+        workspace::computeDeviceWorkspace(*params, humanDevice, Variant::CoronalClavicle, options);
     if (!model) return std::unexpected(withContext(model.error(), "human workspace model"));
     humanCloudBase = model->sweep.cloud.points;
     humanSolid = std::move(model->solid);
@@ -167,8 +169,8 @@ Result<StageOutput> runWorkspaceStage(StageContext& c) {
   if (Status s = writeCloud(c.outDir / "workspace/human_cloud.ply", toScan(humanCloudBase, map));
       !s)
     return std::unexpected(s.error());
-  if (Status s = io::writeMesh(c.outDir / "workspace/human_hull.ply",
-                               toScan(humanSolid->solid, map));
+  if (Status s =
+          io::writeMesh(c.outDir / "workspace/human_hull.ply", toScan(humanSolid->solid, map));
       !s)
     return std::unexpected(s.error());
   out.outputs.insert(out.outputs.end(), {"workspace/human_cloud.ply", "workspace/human_hull.ply"});

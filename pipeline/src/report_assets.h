@@ -7,7 +7,7 @@
 
 namespace exofit::pipeline::assets {
 
-extern const std::string_view kViewerJs;  // three.js + pipeline/report/src/viewer.js, minified
+extern const std::string_view kViewerJs;   // three.js + pipeline/report/src/viewer.js, minified
 extern const std::string_view kReportCss;  // pipeline/report/src/report.css
 
 }  // namespace exofit::pipeline::assets

@@ -19,12 +19,23 @@ std::string htmlEscape(std::string_view text) {
   out.reserve(text.size());
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -147,9 +158,8 @@ std::string viewerData(const ReportDocument& d) {
   }
   json landmarks = json::object();
   for (const ReportMarker& m : d.markers)
-    landmarks[m.name] = {{"position", vec(m.positionMm)},
-                         {"color", m.color},
-                         {"overridable", m.overridable}};
+    landmarks[m.name] = {
+        {"position", vec(m.positionMm)}, {"color", m.color}, {"overridable", m.overridable}};
   json axes = json::array();
   for (const ReportAxis& a : d.axes)
     axes.push_back({{"name", a.name},
@@ -196,10 +206,14 @@ std::string scriptSafe(std::string_view js) {
 
 const char* statusClass(int status) {
   switch (status) {
-    case 1: return "good";
-    case 2: return "warn";
-    case 3: return "bad";
-    default: return "plain";
+    case 1:
+      return "good";
+    case 2:
+      return "warn";
+    case 3:
+      return "bad";
+    default:
+      return "plain";
   }
 }
 
@@ -228,7 +242,8 @@ void appendSection(std::string& html, const ReportSection& s) {
     html += "<div class=\"figures\">";
     for (const ReportImage& img : s.images) {
       html += "<figure>";
-      const std::string uri = fmt::format("data:{};base64,{}", img.mimeType, base64Encode(img.bytes));
+      const std::string uri =
+          fmt::format("data:{};base64,{}", img.mimeType, base64Encode(img.bytes));
       if (!img.linkHref.empty()) html += "<a href=\"" + htmlEscape(img.linkHref) + "\">";
       html += fmt::format("<img src=\"{}\" alt=\"{}\">", uri, htmlEscape(img.caption));
       if (!img.linkHref.empty()) html += "</a>";

@@ -49,8 +49,8 @@ std::optional<json> readRecord(const fs::path& path) {
   std::stringstream text;
   text << in.rdbuf();
   json doc = json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded() || !doc.is_object() || !doc.contains("key") ||
-      !doc.contains("outputs") || !doc["key"].is_string() || !doc["outputs"].is_object())
+  if (doc.is_discarded() || !doc.is_object() || !doc.contains("key") || !doc.contains("outputs") ||
+      !doc["key"].is_string() || !doc["outputs"].is_object())
     return std::nullopt;
   return doc;
 }

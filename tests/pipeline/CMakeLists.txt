@@ -5,10 +5,26 @@ exofit_test(pipeline
     cli_inspect_test.cpp
     cli_kinematics_test.cpp
     simulate_scan_cli_test.cpp
+    report_html_test.cpp
+    stage_cache_test.cpp
     ../support/cli_runner.cpp
     ../support/synthetic_subject.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
-  DEPS exofit::io exofit::kinematics nlohmann_json::nlohmann_json)
+  DEPS exofit::pipeline exofit::io exofit::kinematics nlohmann_json::nlohmann_json)
 # The tests run the built CLI, so it must exist before they do.
 add_dependencies(exofit_pipeline_tests exofit)
+
+# The report in a real browser (Debian's chromium, headless, driven by playwright-core): a
+# synthetic report from the writer here; the design tests drive the report of a real sample.
+set(report_artefacts ${PROJECT_BINARY_DIR}/test-artefacts)
+file(MAKE_DIRECTORY ${report_artefacts})
+add_test(NAME ReportBrowser.SyntheticReport
+         COMMAND sh -c "EXOFIT_REPORT_FIXTURE='${report_artefacts}/synthetic_report.html' \
+$<TARGET_FILE:exofit_pipeline_tests> --gtest_filter=ReportHtml.WritesTheBrowserTestFixture \
+&& node '${PROJECT_SOURCE_DIR}/tests/browser/report_browser_test.mjs' \
+'${report_artefacts}/synthetic_report.html' '${report_artefacts}/synthetic_report.png'")
+set_tests_properties(ReportBrowser.SyntheticReport PROPERTIES
+  LABELS browser
+  ENVIRONMENT "EXOFIT_NODE_MODULES=${EXOFIT_REPORT_NODE_MODULES}"
+  TIMEOUT 180)

@@ -18,13 +18,13 @@ namespace exofit::pipeline {
 // subject, scan, side, units, device, override, mocap. Relative paths are relative to the
 // manifest's folder. An empty subject becomes the scan's file stem.
 struct BatchSubject {
-  std::string subject;
-  std::filesystem::path scan;
+  std::string subject = {};
+  std::filesystem::path scan = {};
   std::string side = "auto";
   std::string units = "auto";
-  std::filesystem::path device;
-  std::filesystem::path overrides;
-  std::filesystem::path mocap;
+  std::filesystem::path device = {};
+  std::filesystem::path overrides = {};
+  std::filesystem::path mocap = {};
   int line = 0;  // manifest line, for messages
 };
 
@@ -38,22 +38,22 @@ std::string_view batchStatusName(BatchStatus status);  // "ok", "failed", "skipp
 
 // What happened to one subject.
 struct BatchOutcome {
-  BatchSubject subject;
+  BatchSubject subject = {};
   BatchStatus status = BatchStatus::Failed;
   int exitCode = 0;
-  std::string errorCode;  // the design error's code name, when failed
-  std::string message;    // the error line, when failed
+  std::string errorCode = {};  // the design error's code name, when failed
+  std::string message = {};    // the error line, when failed
   double seconds = 0.0;
-  std::string summaryJson;  // the `exofit design --json` document of the run (or of the run
-                            // that a skip relies on)
+  std::string summaryJson = {};  // the `exofit design --json` document of the run (or of the run
+                                 // that a skip relies on)
 };
 
 struct BatchOptions {
-  std::filesystem::path exofit;  // the exofit binary to run (default: this process's own)
-  std::filesystem::path outDir;  // one folder per subject inside, plus summary.csv, index.html
-  int jobs = 1;                  // subjects run at once
-  bool resume = true;            // skip subjects already done with the same inputs
-  std::vector<std::string> extraDesignArguments;  // passed to every `exofit design`
+  std::filesystem::path exofit = {};  // the exofit binary to run (default: this process's own)
+  std::filesystem::path outDir = {};  // one folder per subject inside, plus summary.csv, index.html
+  int jobs = 1;                       // subjects run at once
+  bool resume = true;                 // skip subjects already done with the same inputs
+  std::vector<std::string> extraDesignArguments = {};  // passed to every `exofit design`
 };
 
 // Called when a subject finishes (in completion order).

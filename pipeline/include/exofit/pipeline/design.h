@@ -24,23 +24,23 @@ std::string_view designStageName(DesignStage stage);  // "landmarks", "params", 
 
 // Where the human workspace of the fit comes from.
 enum class HumanWorkspaceSource {
-  Model,         // the subject's own chain with normal human joint ranges (docs/design.md)
-  MotionCapture, // a motion-capture trial of the subject (--mocap)
+  Model,          // the subject's own chain with normal human joint ranges (docs/design.md)
+  MotionCapture,  // a motion-capture trial of the subject (--mocap)
 };
 
 struct DesignOptions {
-  std::filesystem::path scan;                    // the input scan (never modified)
-  std::filesystem::path outDir;                  // created if missing
-  SideRequest side = SideRequest::Auto;          // the scanned arm
-  std::optional<LengthUnit> units;               // the scan's unit; inferred when empty
-  std::filesystem::path device;                  // DEVICE.json; empty = the papers' values
-  std::filesystem::path overrides;               // hand-placed landmarks; empty = none
-  std::filesystem::path mocap;                   // C3D/TRC/CSV trial; empty = modelled human
-  std::string markerPreset;                      // mocap marker names preset; empty = detect
-  double workspaceGridStepDeg = 10.0;            // joint-sweep grid step of the workspaces
-  bool useCache = true;                          // false: recompute every stage
-  int threads = 0;                               // worker threads; 0 = all cores
-  std::string subjectId;                         // empty = the scan's file stem
+  std::filesystem::path scan = {};       // the input scan (never modified)
+  std::filesystem::path outDir = {};     // created if missing
+  SideRequest side = SideRequest::Auto;  // the scanned arm
+  std::optional<LengthUnit> units = {};  // the scan's unit; inferred when empty
+  std::filesystem::path device = {};     // DEVICE.json; empty = the papers' values
+  std::filesystem::path overrides = {};  // hand-placed landmarks; empty = none
+  std::filesystem::path mocap = {};      // C3D/TRC/CSV trial; empty = modelled human
+  std::string markerPreset = {};         // mocap marker names preset; empty = detect
+  double workspaceGridStepDeg = 10.0;    // joint-sweep grid step of the workspaces
+  bool useCache = true;                  // false: recompute every stage
+  int threads = 0;                       // worker threads; 0 = all cores
+  std::string subjectId = {};            // empty = the scan's file stem
 };
 
 // What happened to one stage.
@@ -50,33 +50,34 @@ std::string_view stageOutcomeName(StageOutcome outcome);  // "computed", "reused
 struct StageRun {
   DesignStage stage = DesignStage::Landmarks;
   StageOutcome outcome = StageOutcome::NotRun;
-  double seconds = 0.0;                        // wall time of this run (reading the cache too)
-  std::vector<std::filesystem::path> outputs;  // relative to the output folder
-  std::string note;                            // one line for people (what was found, why)
+  double seconds = 0.0;                             // wall time of this run (reading the cache too)
+  std::vector<std::filesystem::path> outputs = {};  // relative to the output folder
+  std::string note = {};                            // one line for people (what was found, why)
 };
 
 // The key figures of a design, for summaries and batch tables.
 struct DesignFigures {
-  std::string side;                  // "left" / "right"
+  std::string side = {};  // "left" / "right"
   double d1Mm = 0, d2Mm = 0, d3Mm = 0, d4Mm = 0, tMm = 0;
-  std::string landmarkStatus;        // "ok", "low_confidence"
+  std::string landmarkStatus = {};  // "ok", "low_confidence"
   double landmarkConfidence = 0.0;
   double humanVolumeM3 = 0.0, deviceVolumeM3 = 0.0, intersectionM3 = 0.0;
-  double p0 = 0.0, p1 = 0.0;         // of the device variant in DEVICE.json (coronal default)
+  double p0 = 0.0, p1 = 0.0;  // of the device variant in DEVICE.json (coronal default)
   int partCount = 0;
   int gateFailures = 0;
 };
 
 struct DesignResult {
-  std::vector<StageRun> stages;
-  DesignFigures figures;
-  std::optional<Error> failure;      // the first failing stage's error (stages after it NotRun)
-  std::filesystem::path report;      // report.html (also written after a failure, if possible)
+  std::vector<StageRun> stages = {};
+  DesignFigures figures = {};
+  std::optional<Error> failure = {};  // the first failing stage's error (stages after it NotRun)
+  std::filesystem::path report = {};  // report.html (also written after a failure, if possible)
   double seconds = 0.0;
 };
 
 // Called when a stage starts (fraction 0) and as it progresses, and once more when it ends.
-using StageProgress = std::function<void(DesignStage stage, double fraction, std::string_view note)>;
+using StageProgress =
+    std::function<void(DesignStage stage, double fraction, std::string_view note)>;
 
 // Runs every stage into options.outDir. Never throws for bad input: a stage failure is returned
 // in DesignResult::failure with the stage's named error; earlier outputs stay valid. Errors
