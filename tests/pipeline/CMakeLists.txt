@@ -28,3 +28,12 @@ set_tests_properties(ReportBrowser.SyntheticReport PROPERTIES
   LABELS browser
   ENVIRONMENT "EXOFIT_NODE_MODULES=${EXOFIT_REPORT_NODE_MODULES}"
   TIMEOUT 180)
+add_test(NAME ReportBrowser.SampleDesign
+         COMMAND sh -c "$<TARGET_FILE:exofit> design '${PROJECT_SOURCE_DIR}/samples/subject_a.ply' \\
+--out '${report_artefacts}/design_subject_a' --quiet \\
+&& node '${PROJECT_SOURCE_DIR}/tests/browser/report_browser_test.mjs' \\
+'${report_artefacts}/design_subject_a/report.html' '${report_artefacts}/design_subject_a.png'")
+set_tests_properties(ReportBrowser.SampleDesign PROPERTIES
+  LABELS "browser;slow"
+  ENVIRONMENT "EXOFIT_NODE_MODULES=${EXOFIT_REPORT_NODE_MODULES}"
+  TIMEOUT 900)
