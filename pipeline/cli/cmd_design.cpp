@@ -23,6 +23,7 @@ struct DesignCommandOptions {
   std::string mocap;
   std::string markerPreset;
   std::string subject;
+  std::string shoulder = "serial";
   double gridStepDeg = 10.0;
   bool noCache = false;
   bool quiet = false;
@@ -71,6 +72,8 @@ int runDesignCommand(const DesignCommandOptions& o) {
   options.subjectId = o.subject;
   options.workspaceGridStepDeg = o.gridStepDeg;
   options.useCache = !o.noCache;
+  options.shoulder = o.shoulder == "scissors" ? pipeline::ShoulderChoice::Scissors
+                                              : pipeline::ShoulderChoice::Serial;
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const bool lines = !o.quiet;
@@ -159,6 +162,11 @@ void addDesignCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--subject", o->subject, "Subject id in params.json (default: scan file stem)");
   cmd->add_option("--grid-step", o->gridStepDeg, "Joint-sweep grid step of the workspaces, deg")
       ->check(CLI::Range(1.0, 45.0))
+      ->capture_default_str();
+  cmd->add_option("--shoulder", o->shoulder,
+                  "Shoulder of the parts: serial joint bosses ([PM18]) or the scissors mechanism "
+                  "([C19])")
+      ->check(CLI::IsMember({"serial", "scissors"}))
       ->capture_default_str();
   cmd->add_flag("--no-cache", o->noCache, "Recompute every stage");
   cmd->add_flag("--quiet", o->quiet, "No per-stage lines on stderr");

@@ -28,6 +28,12 @@ enum class HumanWorkspaceSource {
   MotionCapture,  // a motion-capture trial of the subject (--mocap)
 };
 
+// Which shoulder the parts use.
+enum class ShoulderChoice {
+  Serial,    // the serial chain's joint bosses on A2 and A4 ([PM18])
+  Scissors,  // the spherical scissors mechanism centred on GH ([C19])
+};
+
 struct DesignOptions {
   std::filesystem::path scan = {};       // the input scan (never modified)
   std::filesystem::path outDir = {};     // created if missing
@@ -38,6 +44,7 @@ struct DesignOptions {
   std::filesystem::path mocap = {};      // C3D/TRC/CSV trial; empty = modelled human
   std::string markerPreset = {};         // mocap marker names preset; empty = detect
   double workspaceGridStepDeg = 10.0;    // joint-sweep grid step of the workspaces
+  ShoulderChoice shoulder = ShoulderChoice::Serial;  // shoulder of the parts
   bool useCache = true;                  // false: recompute every stage
   int threads = 0;                       // worker threads; 0 = all cores
   std::string subjectId = {};            // empty = the scan's file stem

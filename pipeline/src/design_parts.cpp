@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Design stage 4: the printable parts (issue 7) from the scan and params.json, in the scan's
+// frame, mm: parts/NAME.stl, assembly.3mf, parts.json (pipeline/part_design.h).
+#include <fmt/format.h>
+
+#include "design_stages.h"
+#include "exofit/io/params_json.h"
+#include "exofit/pipeline/part_design.h"
+#include "exofit/pipeline/version.h"
+
+namespace exofit::pipeline::detail {
+
+namespace fs = std::filesystem;
+
+Result<StageKey> partsKey(StageContext& c) {
+  StageKey key("parts");
+  key.add("exofit", kVersion).add("scan", c.scanSha256);
+  key.add("units", c.options.units ? unitName(*c.options.units) : "auto");
+  if (Status s = key.addFile("params", c.outDir / kParamsFile); !s)
+    return std::unexpected(s.error());
+  key.add("shoulder", c.options.shoulder == ShoulderChoice::Scissors ? "scissors" : "serial");
+  return key;
+}
+
+Result<StageOutput> runPartsStage(StageContext& c) {
+  auto params = io::readParams(c.outDir / kParamsFile);
+  if (!params) return std::unexpected(params.error());
+  auto scan = c.scanMm();
+  if (!scan) return std::unexpected(scan.error());
+  // A re-run must not leave parts of an earlier design beside the new ones.
+  std::error_code ec;
+  fs::remove_all(c.outDir / kPartsDir, ec);
+  PartDesignOptions options;
+  options.cadgen.shoulder = c.options.shoulder == ShoulderChoice::Scissors
+                                ? cadgen::ShoulderKind::Scissors
+                                : cadgen::ShoulderKind::Serial;
+  auto set = designAndWriteParts(**scan, *params, c.outDir, options, c.progress);
+  if (!set) return std::unexpected(set.error());
+  StageOutput out;
+  for (auto it = fs::recursive_directory_iterator(c.outDir / kPartsDir, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file()) out.outputs.push_back(it->path().lexically_relative(c.outDir));
+  std::sort(out.outputs.begin(), out.outputs.end());
+  for (const char* file : {kAssemblyFile, kPartsFile})
+    if (fs::exists(c.outDir / file)) out.outputs.emplace_back(file);
+  int failed = 0;
+  std::string names;
+  for (const PartRecord& r : set->manifest.parts)
+    if (!r.gate.passed() || (r.fit && !r.fit->passed)) {
+      ++failed;
+      names += (names.empty() ? "" : ", ") + r.name;
+    }
+  if (failed > 0 || !set->manifest.failures.empty()) {
+    std::string causes = names;
+    for (const std::string& f : set->manifest.failures) causes += (causes.empty() ? "" : "; ") + f;
+    return fail(ErrorCode::PartFailedGate,
+                fmt::format("{} part(s) failed the print gate or the skin fit and were not "
+                            "written as printable files: {} (parts.json and the report give "
+                            "each cause)",
+                            std::max<size_t>(static_cast<size_t>(failed),
+                                             set->manifest.failures.size()),
+                            causes));
+  }
+  out.note = fmt::format("{} parts, every one through the print gate",
+                         set->manifest.parts.size());
+  return out;
+}
+
+}  // namespace exofit::pipeline::detail
