@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: GPL-3.0-or-later
-# Sets up, builds and runs exofit's main job on the bundled sample scan.
+# Sets up, builds and runs exofit's main job on the bundled sample scan: the whole design
+# (landmarks, parameters, workspaces and fit, printable parts, report) into out/subject_a/.
+#   scripts/run-sample.sh [SAMPLE.ply]   (default samples/subject_a.ply)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh --build-dir build
-sample=samples/subject_a.ply
-build/bin/exofit inspect "$sample"
+sample=${1:-samples/subject_a.ply}
+out=out/$(basename "${sample%.*}")
+build/bin/exofit design "$sample" --out "$out"
+echo "Report: $PWD/$out/report.html (open it in a browser; it works offline)"

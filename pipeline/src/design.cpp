@@ -58,6 +58,8 @@ Result<const Mesh*> StageContext::scanMm() {
     auto loaded = io::readMesh(options.scan, read);
     if (!loaded) return std::unexpected(loaded.error());
     scan_ = std::move(loaded->mesh);
+    scanUnit = loaded->units.unit;
+    scanUnitInferred = loaded->unitSource == io::UnitSource::Inferred;
   }
   return &*scan_;
 }

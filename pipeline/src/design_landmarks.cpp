@@ -46,6 +46,7 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
   }
   landmarks::LandmarkStageOptions stage;
   stage.detection.side = c.options.side;
+  // t is reported where the device's A3 ring sits (b1 / d3); params interpolates it there.
   stage.unit = LengthUnit::Millimetre;  // io has scaled the scan already
   stage.overrides = overrides;
   stage.pictures = landmarks::DebugPictures::Files;
@@ -56,8 +57,8 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
   io::LandmarksDocument doc{.result = found->result,
                             .scanFile = c.options.scan.string(),
                             .scanSha256 = c.scanSha256,
-                            .scanUnit = c.options.units.value_or(LengthUnit::Millimetre),
-                            .scanUnitInferred = !c.options.units.has_value(),
+                            .scanUnit = c.scanUnit,
+                            .scanUnitInferred = c.scanUnitInferred,
                             .generator = fmt::format("exofit {}", kVersion)};
   if (Status s = io::writeLandmarks(c.outDir / kLandmarksFile, doc); !s)
     return std::unexpected(s.error());

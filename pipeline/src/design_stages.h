@@ -39,6 +39,8 @@ struct StageContext {
   Result<const Mesh*> scanMm();
 
   std::optional<Mesh> scan_ = {};
+  LengthUnit scanUnit = LengthUnit::Millimetre;  // the scan file's unit (after scanMm())
+  bool scanUnitInferred = true;                  // false when given (--units) or stated in the file
 };
 
 // What a stage produced.
