@@ -46,7 +46,6 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
   }
   landmarks::LandmarkStageOptions stage;
   stage.detection.side = c.options.side;
-  // t is reported where the device's A3 ring sits (b1 / d3); params interpolates it there.
   stage.unit = LengthUnit::Millimetre;  // io has scaled the scan already
   stage.overrides = overrides;
   stage.pictures = landmarks::DebugPictures::Files;
