@@ -5,13 +5,16 @@ exofit_test(pipeline
     cli_inspect_test.cpp
     cli_kinematics_test.cpp
     simulate_scan_cli_test.cpp
+    cmd_subject_test.cpp
     report_html_test.cpp
     stage_cache_test.cpp
     ../support/cli_runner.cpp
+    ../support/makehuman_test_data.cpp
     ../support/synthetic_subject.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
-  DEPS exofit::pipeline exofit::io exofit::kinematics nlohmann_json::nlohmann_json)
+  DEPS exofit::pipeline exofit::io exofit::kinematics exofit::mannequin
+       nlohmann_json::nlohmann_json)
 # The tests run the built CLI, so it must exist before they do.
 add_dependencies(exofit_pipeline_tests exofit)
 
@@ -29,9 +32,9 @@ set_tests_properties(ReportBrowser.SyntheticReport PROPERTIES
   ENVIRONMENT "EXOFIT_NODE_MODULES=${EXOFIT_REPORT_NODE_MODULES}"
   TIMEOUT 180)
 add_test(NAME ReportBrowser.SampleDesign
-         COMMAND sh -c "$<TARGET_FILE:exofit> design '${PROJECT_SOURCE_DIR}/samples/subject_a.ply' \\
---out '${report_artefacts}/design_subject_a' --quiet \\
-&& node '${PROJECT_SOURCE_DIR}/tests/browser/report_browser_test.mjs' \\
+         COMMAND sh -c "$<TARGET_FILE:exofit> design '${PROJECT_SOURCE_DIR}/samples/subject_a.ply' \
+--out '${report_artefacts}/design_subject_a' --quiet \
+&& node '${PROJECT_SOURCE_DIR}/tests/browser/report_browser_test.mjs' \
 '${report_artefacts}/design_subject_a/report.html' '${report_artefacts}/design_subject_a.png'")
 set_tests_properties(ReportBrowser.SampleDesign PROPERTIES
   LABELS "browser;slow"
