@@ -7,6 +7,7 @@ exofit_module(core
     src/atomic_file.cpp
     src/device_config.cpp
     src/error.cpp
+    src/landmark_result.cpp
     src/mesh.cpp
     src/mesh_validation.cpp
     src/parameter_inputs.cpp

@@ -20,9 +20,10 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 2 bad usage, 3 bad input, 4 processing failed.\n"
       "Docs: docs/cli.md");
   cli::CommandRunner runner;
-  for (cli::CommandRegistrar add : {&cli::addInspectCommand, &cli::addSimulateScanCommand,
-                                     &cli::addSubjectCommand, &cli::addParamsCommand,
-                                     &cli::addFkCommand, &cli::addSsmCommand})
+  for (cli::CommandRegistrar add :
+       {&cli::addInspectCommand, &cli::addLandmarksCommand, &cli::addSimulateScanCommand,
+        &cli::addSubjectCommand, &cli::addParamsCommand, &cli::addFkCommand,
+        &cli::addSsmCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);
