@@ -13,6 +13,23 @@ if(EXOFIT_BUILD_TESTS)
   set_tests_properties(bench_io_smoke PROPERTIES LABELS bench)
 endif()
 
+# Concave-hull volumes and intersections (docs/performance.md, "Workspace volumes").
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(fmt REQUIRED)
+add_executable(exofit_bench_workspace workspace_bench.cpp)
+target_link_libraries(exofit_bench_workspace PRIVATE exofit::workspace benchmark::benchmark)
+add_executable(exofit_bench_workspace_peer workspace_peer.cpp)
+target_link_libraries(exofit_bench_workspace_peer PRIVATE exofit::workspace fmt::fmt
+                                                          nlohmann_json::nlohmann_json)
+# The reproduction study of [PM18] Tables 6–7 (docs/reproduction.md).
+add_executable(exofit_reproduction_study reproduction_study.cpp)
+target_link_libraries(exofit_reproduction_study PRIVATE exofit::workspace exofit::io fmt::fmt)
+foreach(bench exofit_bench_workspace exofit_bench_workspace_peer exofit_reproduction_study)
+  target_include_directories(${bench} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(${bench} PRIVATE EXOFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  exofit_apply_warnings(${bench})
+endforeach()
+
 # mannequin: the scan simulator.
 add_executable(scan_simulator_bench scan_simulator_bench.cpp
                ${PROJECT_SOURCE_DIR}/tests/support/implicit_bodies.cpp)

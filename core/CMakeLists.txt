@@ -8,6 +8,7 @@ exofit_module(core
     src/device_config.cpp
     src/error.cpp
     src/landmark_result.cpp
+    src/marker_trajectories.cpp
     src/mesh.cpp
     src/mesh_validation.cpp
     src/parameter_inputs.cpp

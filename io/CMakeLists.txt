@@ -26,6 +26,7 @@ exofit_module(io
     src/landmarks_json.cpp
     src/mesh_io.cpp
     src/mesh_writers.cpp
+    src/mocap_c3d.cpp src/mocap_io.cpp src/mocap_text.cpp src/mocap_trc.cpp src/mocap_vicon_csv.cpp
     src/off_format.cpp
     src/params_json.cpp
     src/ply_binary_reader.cpp

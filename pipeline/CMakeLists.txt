@@ -28,14 +28,20 @@ add_executable(exofit
   cli/report_json.cpp
   cli/cmd_inspect.cpp
   cli/cmd_landmarks.cpp
+  cli/cmd_fit.cpp
+  cli/cmd_mocap.cpp
   cli/cmd_simulate_scan.cpp
+  cli/cmd_volume.cpp
+  cli/cmd_workspace.cpp
+  cli/workspace_cli.cpp
   cli/cmd_subject.cpp
   cli/cmd_fk.cpp
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp
   cli/kinematics_json.cpp)
 target_link_libraries(exofit PRIVATE exofit::pipeline exofit::core exofit::io exofit::kinematics
-                                     exofit::landmarks exofit::mannequin exofit_pipeline_version
+                                     exofit::landmarks exofit::workspace exofit::mannequin
+                                     exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)
 set_target_properties(exofit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,10 +8,14 @@ namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
 void addLandmarksCommand(CLI::App& app, CommandRunner& runner);
+void addMocapCommand(CLI::App& app, CommandRunner& runner);
+void addVolumeCommand(CLI::App& app, CommandRunner& runner);
+void addFitCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
 void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 void addParamsCommand(CLI::App& app, CommandRunner& runner);
 void addFkCommand(CLI::App& app, CommandRunner& runner);
 void addSsmCommand(CLI::App& app, CommandRunner& runner);
+void addWorkspaceCommand(CLI::App& app, CommandRunner& runner);
 
 }  // namespace exofit::cli

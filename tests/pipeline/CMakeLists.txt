@@ -3,6 +3,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 exofit_test(pipeline
   SOURCES
     cli_inspect_test.cpp
+    cli_workspace_test.cpp
     cli_kinematics_test.cpp
     simulate_scan_cli_test.cpp
     cmd_subject_test.cpp
