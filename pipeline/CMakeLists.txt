@@ -14,11 +14,16 @@ add_subdirectory(report)
 exofit_module(pipeline
   SOURCES
     src/batch.cpp
+    src/design.cpp
+    src/design_landmarks.cpp
+    src/design_report.cpp
+    src/design_workspace.cpp
     src/report_html.cpp
     src/stage_cache.cpp
     ${EXOFIT_REPORT_ASSETS_CPP}
   PUBLIC_DEPS exofit::core
-  PRIVATE_DEPS exofit::io exofit_pipeline_version nlohmann_json::nlohmann_json fmt::fmt)
+  PRIVATE_DEPS exofit::io exofit::kinematics exofit::landmarks exofit::workspace
+               exofit_pipeline_version nlohmann_json::nlohmann_json fmt::fmt)
 set_source_files_properties(${EXOFIT_REPORT_ASSETS_CPP} PROPERTIES GENERATED TRUE)
 add_dependencies(exofit_pipeline exofit_report_assets)
 
@@ -27,6 +32,8 @@ add_executable(exofit
   cli/cli_support.cpp
   cli/report_json.cpp
   cli/cmd_inspect.cpp
+  cli/cmd_batch.cpp
+  cli/cmd_design.cpp
   cli/cmd_landmarks.cpp
   cli/cmd_fit.cpp
   cli/cmd_mocap.cpp

@@ -7,6 +7,8 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addDesignCommand(CLI::App& app, CommandRunner& runner);
+void addBatchCommand(CLI::App& app, CommandRunner& runner);
 void addLandmarksCommand(CLI::App& app, CommandRunner& runner);
 void addMocapCommand(CLI::App& app, CommandRunner& runner);
 void addVolumeCommand(CLI::App& app, CommandRunner& runner);
