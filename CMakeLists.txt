@@ -39,6 +39,7 @@ add_subdirectory(kinematics)
 add_subdirectory(io)
 add_subdirectory(landmarks)
 add_subdirectory(workspace)
+add_subdirectory(cadgen)
 add_subdirectory(mannequin)
 add_subdirectory(pipeline)
 

@@ -11,6 +11,7 @@ exofit_module(core
     src/marker_trajectories.cpp
     src/mesh.cpp
     src/mesh_validation.cpp
+    src/part_report.cpp
     src/parameter_inputs.cpp
     src/progress.cpp
     src/quality_flag.cpp

@@ -28,11 +28,13 @@ exofit_module(io
     src/mesh_writers.cpp
     src/mocap_c3d.cpp src/mocap_io.cpp src/mocap_text.cpp src/mocap_trc.cpp src/mocap_vicon_csv.cpp
     src/off_format.cpp
+    src/parts_json.cpp
     src/params_json.cpp
     src/ply_binary_reader.cpp
     src/point_cloud_io.cpp
     src/point_cloud_text.cpp
     src/stl_binary_reader.cpp
+    src/threemf_assembly.cpp
     src/threemf_io.cpp
     src/truth_json.cpp
     src/vertex_welder.cpp

@@ -13,6 +13,8 @@ void addLandmarksCommand(CLI::App& app, CommandRunner& runner);
 void addMocapCommand(CLI::App& app, CommandRunner& runner);
 void addVolumeCommand(CLI::App& app, CommandRunner& runner);
 void addFitCommand(CLI::App& app, CommandRunner& runner);
+void addCheckCommand(CLI::App& app, CommandRunner& runner);
+void addCadgenCommand(CLI::App& app, CommandRunner& runner);
 void addSimulateScanCommand(CLI::App& app, CommandRunner& runner);
 void addSubjectCommand(CLI::App& app, CommandRunner& runner);
 void addParamsCommand(CLI::App& app, CommandRunner& runner);

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
         &cli::addLandmarksCommand, &cli::addSimulateScanCommand, &cli::addMocapCommand,
         &cli::addVolumeCommand, &cli::addFitCommand, &cli::addSubjectCommand,
         &cli::addParamsCommand, &cli::addFkCommand, &cli::addSsmCommand,
-        &cli::addWorkspaceCommand})
+        &cli::addWorkspaceCommand, &cli::addCheckCommand, &cli::addCadgenCommand})
     add(app, runner);
   try {
     app.parse(argc, argv);

@@ -14,6 +14,7 @@ exofit_test(io
     mocap_io_test.cpp
     mocap_trc_test.cpp
     mocap_vicon_csv_test.cpp
+    parts_output_test.cpp
     params_json_test.cpp
     point_cloud_io_test.cpp
     truth_json_test.cpp
