@@ -25,6 +25,7 @@ struct DesignCommandOptions {
   std::string subject;
   std::string shoulder = "serial";
   double gridStepDeg = 10.0;
+  double voxelMm = 1.0;
   bool noCache = false;
   bool quiet = false;
   CommonOptions common;
@@ -72,6 +73,7 @@ int runDesignCommand(const DesignCommandOptions& o) {
   options.subjectId = o.subject;
   options.workspaceGridStepDeg = o.gridStepDeg;
   options.useCache = !o.noCache;
+  options.partVoxelMm = o.voxelMm;
   options.shoulder = o.shoulder == "scissors" ? pipeline::ShoulderChoice::Scissors
                                               : pipeline::ShoulderChoice::Serial;
 
@@ -167,6 +169,11 @@ void addDesignCommand(CLI::App& app, CommandRunner& runner) {
                   "Shoulder of the parts: serial joint bosses ([PM18]) or the scissors mechanism "
                   "([C19])")
       ->check(CLI::IsMember({"serial", "scissors"}))
+      ->capture_default_str();
+  cmd->add_option("--voxel", o->voxelMm,
+                  "Resolution of the skin-fitted parts, mm (finer is slower: 0.5 mm takes about "
+                  "8x the time of 1 mm)")
+      ->check(CLI::Range(0.2, 3.0))
       ->capture_default_str();
   cmd->add_flag("--no-cache", o->noCache, "Recompute every stage");
   cmd->add_flag("--quiet", o->quiet, "No per-stage lines on stderr");

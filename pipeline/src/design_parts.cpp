@@ -18,6 +18,7 @@ Result<StageKey> partsKey(StageContext& c) {
   key.add("units", c.options.units ? unitName(*c.options.units) : "auto");
   if (Status s = key.addFile("params", c.outDir / kParamsFile); !s)
     return std::unexpected(s.error());
+  key.add("voxel_mm", fmt::format("{}", c.options.partVoxelMm));
   key.add("shoulder", c.options.shoulder == ShoulderChoice::Scissors ? "scissors" : "serial");
   return key;
 }
@@ -31,6 +32,7 @@ Result<StageOutput> runPartsStage(StageContext& c) {
   std::error_code ec;
   fs::remove_all(c.outDir / kPartsDir, ec);
   PartDesignOptions options;
+  options.cadgen.voxelMm = c.options.partVoxelMm;
   options.cadgen.shoulder = c.options.shoulder == ShoulderChoice::Scissors
                                 ? cadgen::ShoulderKind::Scissors
                                 : cadgen::ShoulderKind::Serial;

@@ -45,6 +45,7 @@ struct DesignOptions {
   std::string markerPreset = {};         // mocap marker names preset; empty = detect
   double workspaceGridStepDeg = 10.0;    // joint-sweep grid step of the workspaces
   ShoulderChoice shoulder = ShoulderChoice::Serial;  // shoulder of the parts
+  double partVoxelMm = 1.0;  // level-set resolution of the skin-fitted parts (docs/design.md)
   bool useCache = true;                  // false: recompute every stage
   int threads = 0;                       // worker threads; 0 = all cores
   std::string subjectId = {};            // empty = the scan's file stem
