@@ -43,3 +43,13 @@ set_tests_properties(ReportBrowser.SampleDesign PROPERTIES
   LABELS "browser;slow"
   ENVIRONMENT "EXOFIT_NODE_MODULES=${EXOFIT_REPORT_NODE_MODULES}"
   TIMEOUT 900)
+
+# exofit design and batch end to end on the committed samples: every stage runs (minutes).
+exofit_test(design
+  SOURCES
+    design_cli_test.cpp
+    ../support/cli_runner.cpp
+    ../support/test_files.cpp
+  DEPS exofit::io nlohmann_json::nlohmann_json
+  LABELS slow)
+add_dependencies(exofit_design_tests exofit)
