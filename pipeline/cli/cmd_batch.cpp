@@ -17,7 +17,7 @@ struct BatchCommandOptions {
   std::string out;
   int jobs = 1;
   bool restart = false;
-  double gridStepDeg = 10.0;
+  long poses = 100000;
   CommonOptions common;
 };
 
@@ -25,7 +25,7 @@ int runBatchCommand(const BatchCommandOptions& o) {
   auto subjects = pipeline::readBatchManifest(o.manifest);
   if (!subjects) return reportError(subjects.error(), o.common);
   pipeline::BatchOptions options{.outDir = o.out, .jobs = o.jobs, .resume = !o.restart};
-  options.extraDesignArguments = {"--grid-step", fmt::format("{}", o.gridStepDeg)};
+  options.extraDesignArguments = {"--poses", fmt::format("{}", o.poses)};
   const auto progress = [&o](const pipeline::BatchOutcome& r, int done, int total) {
     if (o.common.json) return;
     std::fprintf(stderr, "exofit: [%d/%d] %s: %s%s%s (%.1f s)\n", done, total,
@@ -83,8 +83,8 @@ void addBatchCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--jobs", o->jobs, "Subjects run at once")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  cmd->add_option("--grid-step", o->gridStepDeg, "Workspace joint-sweep grid step, deg")
-      ->check(CLI::Range(1.0, 45.0))
+  cmd->add_option("--poses", o->poses, "Sobol poses per workspace sweep")
+      ->check(CLI::Range(1000L, 5000000L))
       ->capture_default_str();
   cmd->add_flag("--restart", o->restart, "Run every subject again, even those already done");
   addJsonFlag(*cmd, o->common);

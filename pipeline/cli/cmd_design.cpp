@@ -24,7 +24,7 @@ struct DesignCommandOptions {
   std::string markerPreset;
   std::string subject;
   std::string shoulder = "serial";
-  double gridStepDeg = 10.0;
+  long poses = 100000;
   double voxelMm = 1.0;
   bool noCache = false;
   bool quiet = false;
@@ -71,7 +71,7 @@ int runDesignCommand(const DesignCommandOptions& o) {
   options.mocap = o.mocap;
   options.markerPreset = o.markerPreset;
   options.subjectId = o.subject;
-  options.workspaceGridStepDeg = o.gridStepDeg;
+  options.workspacePoses = o.poses;
   options.useCache = !o.noCache;
   options.partVoxelMm = o.voxelMm;
   options.shoulder = o.shoulder == "scissors" ? pipeline::ShoulderChoice::Scissors
@@ -162,8 +162,9 @@ void addDesignCommand(CLI::App& app, CommandRunner& runner) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--markers", o->markerPreset, "Marker-name preset of --mocap (default: detect)");
   cmd->add_option("--subject", o->subject, "Subject id in params.json (default: scan file stem)");
-  cmd->add_option("--grid-step", o->gridStepDeg, "Joint-sweep grid step of the workspaces, deg")
-      ->check(CLI::Range(1.0, 45.0))
+  cmd->add_option("--poses", o->poses,
+                  "Sobol poses per workspace sweep (human and each device variant)")
+      ->check(CLI::Range(1000L, 5000000L))
       ->capture_default_str();
   cmd->add_option("--shoulder", o->shoulder,
                   "Shoulder of the parts: serial joint bosses ([PM18]) or the scissors mechanism "

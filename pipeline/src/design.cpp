@@ -132,10 +132,9 @@ Status checkOptions(const DesignOptions& o) {
                               "overwrite it. Choose another --out",
                               input->string(), o.outDir.string()));
   }
-  if (!(o.workspaceGridStepDeg > 0.0 && o.workspaceGridStepDeg <= 45.0))
-    return fail(
-        ErrorCode::InvalidArgument,
-        fmt::format("workspace grid step {}° is outside (0°, 45°]", o.workspaceGridStepDeg));
+  if (o.workspacePoses < 1000 || o.workspacePoses > 5000000)
+    return fail(ErrorCode::InvalidArgument,
+                fmt::format("{} workspace poses is outside 1000…5000000", o.workspacePoses));
   fs::create_directories(o.outDir, ec);
   if (ec)
     return fail(

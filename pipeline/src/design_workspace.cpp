@@ -93,7 +93,7 @@ Result<StageKey> workspaceKey(StageContext& c) {
   key.add("exofit", kVersion);
   if (Status s = key.addFile("params", c.outDir / kParamsFile); !s)
     return std::unexpected(s.error());
-  key.add("grid_step_deg", fmt::format("{}", c.options.workspaceGridStepDeg));
+  key.add("sobol_poses", fmt::format("{}", c.options.workspacePoses));
   if (!c.options.mocap.empty()) {
     if (Status s = key.addFile("mocap", c.options.mocap); !s) return std::unexpected(s.error());
     key.add("markers", c.options.markerPreset);
@@ -113,7 +113,9 @@ Result<StageOutput> runWorkspaceStage(StageContext& c) {
         fmt::format("{}: cannot create ({})", (c.outDir / kWorkspaceDir).string(), ec.message()));
 
   workspace::DeviceWorkspaceOptions options;
-  options.sweep.gridStepRad = radians(c.options.workspaceGridStepDeg);
+  options.sweep.sampling = workspace::SweepSampling::QuasiRandom;
+  options.sweep.sequence = workspace::QuasiRandomSequence::Sobol;
+  options.sweep.samples = c.options.workspacePoses;
   options.sweep.threads = c.options.threads;
   options.fit.hull.threads = c.options.threads;
   StageOutput out;

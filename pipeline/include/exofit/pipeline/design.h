@@ -43,7 +43,8 @@ struct DesignOptions {
   std::filesystem::path overrides = {};  // hand-placed landmarks; empty = none
   std::filesystem::path mocap = {};      // C3D/TRC/CSV trial; empty = modelled human
   std::string markerPreset = {};         // mocap marker names preset; empty = detect
-  double workspaceGridStepDeg = 10.0;    // joint-sweep grid step of the workspaces
+  long workspacePoses = 100000;          // Sobol poses per workspace sweep (a grid defeats the
+                                         // automatic hull radius: docs/workspace.md)
   ShoulderChoice shoulder = ShoulderChoice::Serial;  // shoulder of the parts
   double partVoxelMm = 1.0;  // level-set resolution of the skin-fitted parts (docs/design.md)
   bool useCache = true;                  // false: recompute every stage
