@@ -40,6 +40,7 @@ add_executable(exofit
   cli/cmd_landmarks.cpp
   cli/cmd_fit.cpp
   cli/cmd_mocap.cpp
+  cli/cmd_mannequin.cpp
   cli/cmd_check.cpp
   cli/cmd_cadgen.cpp
   cli/part_output.cpp

@@ -4,6 +4,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(ZLIB REQUIRED)
 exofit_test(mannequin
   SOURCES
+    anthropometry_test.cpp
     makehuman_assets_test.cpp
     makehuman_morph_test.cpp
     makehuman_pose_test.cpp
@@ -11,12 +12,16 @@ exofit_test(mannequin
     makehuman_subject_test.cpp
     makehuman_synthetic.cpp
     makehuman_truth_checks.cpp
+    mannequin_test.cpp
     ray_caster_test.cpp
     scan_simulator_contract_test.cpp
     ../support/makehuman_test_data.cpp
+    ../support/mesh_probes.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
   DEPS exofit::mannequin fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB)
+# The mesh probes walk every triangle through Eigen: optimise them like the module itself.
+target_compile_options(exofit_mannequin_tests PRIVATE $<$<CONFIG:Debug>:-O2>)
 
 # Whole simulated scans (seconds each in Release, far longer under the sanitizers), real
 # third-party bodies (skipped without ../shared/data), the 30 MakeHuman bodies of the accuracy

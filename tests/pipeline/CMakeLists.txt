@@ -6,6 +6,8 @@ exofit_test(pipeline
     cli_inspect_test.cpp
     cli_workspace_test.cpp
     cli_kinematics_test.cpp
+    cmd_mannequin_test.cpp
+    samples_test.cpp
     part_design_test.cpp
     simulate_scan_cli_test.cpp
     cmd_subject_test.cpp
@@ -53,3 +55,11 @@ exofit_test(design
   DEPS exofit::io nlohmann_json::nlohmann_json
   LABELS slow)
 add_dependencies(exofit_design_tests exofit)
+# scripts/make-samples.sh remakes samples/ (three mannequins and their simulated scans): minutes.
+exofit_test(samples
+  SOURCES
+    samples_regeneration_test.cpp
+    ../support/test_files.cpp
+  DEPS exofit::io nlohmann_json::nlohmann_json
+  LABELS slow)
+add_dependencies(exofit_samples_tests exofit)
