@@ -14,6 +14,7 @@ endif()
 option(EXOFIT_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(EXOFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(EXOFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(EXOFIT_BUILD_SLOW_TESTS "Build the test executables labelled slow" ON)
 option(EXOFIT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"

@@ -30,6 +30,9 @@ endfunction()
 # exofit_test(MODULE SOURCES ... [DEPS ...] [LABELS ...]): one GoogleTest executable per module.
 function(exofit_test module)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  if("slow" IN_LIST ARG_LABELS AND NOT EXOFIT_BUILD_SLOW_TESTS)
+    return()  # e.g. the sanitizer build, which runs only the default suite
+  endif()
   set(exe exofit_${module}_tests)
   add_executable(${exe} ${ARG_SOURCES})
   target_link_libraries(${exe} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)

@@ -4,7 +4,7 @@
 # configures and builds. Idempotent; runs as root or through sudo.
 #
 #   scripts/setup.sh [--build-dir DIR] [--sanitize] [--werror] [--debug] [--no-build]
-# (--sanitize: Debug with ASan+UBSan, benchmarks not built)
+# (--sanitize: Debug with ASan+UBSan; benchmarks and slow-labelled tests not built)
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -14,7 +14,7 @@ build=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
-    --sanitize) cmake_args+=(-DEXOFIT_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DEXOFIT_BUILD_BENCH=OFF); shift ;;
+    --sanitize) cmake_args+=(-DEXOFIT_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DEXOFIT_BUILD_BENCH=OFF -DEXOFIT_BUILD_SLOW_TESTS=OFF); shift ;;
     --werror) cmake_args+=(-DEXOFIT_WERROR=ON); shift ;;
     --debug) cmake_args+=(-DCMAKE_BUILD_TYPE=Debug); shift ;;
     --no-build) build=0; shift ;;

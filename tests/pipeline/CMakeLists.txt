@@ -54,7 +54,9 @@ exofit_test(design
     ../support/test_files.cpp
   DEPS exofit::io nlohmann_json::nlohmann_json
   LABELS slow)
-add_dependencies(exofit_design_tests exofit)
+if(TARGET exofit_design_tests)
+  add_dependencies(exofit_design_tests exofit)
+endif()
 # scripts/make-samples.sh remakes samples/ (three mannequins and their simulated scans): minutes.
 exofit_test(samples
   SOURCES
@@ -62,4 +64,6 @@ exofit_test(samples
     ../support/test_files.cpp
   DEPS exofit::io nlohmann_json::nlohmann_json
   LABELS slow)
-add_dependencies(exofit_samples_tests exofit)
+if(TARGET exofit_samples_tests)
+  add_dependencies(exofit_samples_tests exofit)
+endif()
