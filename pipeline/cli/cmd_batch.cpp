@@ -18,6 +18,7 @@ struct BatchCommandOptions {
   int jobs = 1;
   bool restart = false;
   long poses = 100000;
+  double voxelMm = 1.0;
   CommonOptions common;
 };
 
@@ -25,7 +26,8 @@ int runBatchCommand(const BatchCommandOptions& o) {
   auto subjects = pipeline::readBatchManifest(o.manifest);
   if (!subjects) return reportError(subjects.error(), o.common);
   pipeline::BatchOptions options{.outDir = o.out, .jobs = o.jobs, .resume = !o.restart};
-  options.extraDesignArguments = {"--poses", fmt::format("{}", o.poses)};
+  options.extraDesignArguments = {"--poses", fmt::format("{}", o.poses), "--voxel",
+                                  fmt::format("{}", o.voxelMm)};
   const auto progress = [&o](const pipeline::BatchOutcome& r, int done, int total) {
     if (o.common.json) return;
     std::fprintf(stderr, "exofit: [%d/%d] %s: %s%s%s (%.1f s)\n", done, total,
@@ -85,6 +87,9 @@ void addBatchCommand(CLI::App& app, CommandRunner& runner) {
       ->capture_default_str();
   cmd->add_option("--poses", o->poses, "Sobol poses per workspace sweep")
       ->check(CLI::Range(1000L, 5000000L))
+      ->capture_default_str();
+  cmd->add_option("--voxel", o->voxelMm, "Resolution of the skin-fitted parts, mm")
+      ->check(CLI::Range(0.2, 3.0))
       ->capture_default_str();
   cmd->add_flag("--restart", o->restart, "Run every subject again, even those already done");
   addJsonFlag(*cmd, o->common);

@@ -189,7 +189,8 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
     const auto t0 = Clock::now();
     const std::string name(designStageName(stage));
     context.progress = [&progress, stage](std::string_view, double fraction) {
-      if (progress) progress(stage, std::clamp(fraction, 0.0, 1.0), {});
+      // 1.0 is kept for the end of the stage, which carries its note.
+      if (progress) progress(stage, std::clamp(fraction, 0.0, 0.999), {});
     };
     if (progress) progress(stage, 0.0, {});
     auto key = keyOf();

@@ -45,26 +45,30 @@ Result<StageOutput> runPartsStage(StageContext& c) {
   std::sort(out.outputs.begin(), out.outputs.end());
   for (const char* file : {kAssemblyFile, kPartsFile})
     if (fs::exists(c.outDir / file)) out.outputs.emplace_back(file);
-  int failed = 0;
-  std::string names;
-  for (const PartRecord& r : set->manifest.parts)
-    if (!r.gate.passed() || (r.fit && !r.fit->passed)) {
-      ++failed;
-      names += (names.empty() ? "" : ", ") + r.name;
+  std::vector<std::string> failedNames;
+  std::string firstCause;
+  for (const PartRecord& r : set->manifest.parts) {
+    const bool gateOk = r.gate.passed(), fitOk = !r.fit || r.fit->passed;
+    if (gateOk && fitOk) continue;
+    failedNames.push_back(r.name);
+    if (firstCause.empty()) {
+      const GateCheck* check = r.gate.firstFailure();
+      firstCause = check ? fmt::format("{}: {}", r.name, check->detail)
+                         : fmt::format("{}: skin gap outside the tolerance", r.name);
     }
-  if (failed > 0 || !set->manifest.failures.empty()) {
-    std::string causes = names;
-    for (const std::string& f : set->manifest.failures) causes += (causes.empty() ? "" : "; ") + f;
-    return fail(ErrorCode::PartFailedGate,
-                fmt::format("{} part(s) failed the print gate or the skin fit and were not "
-                            "written as printable files: {} (parts.json and the report give "
-                            "each cause)",
-                            std::max<size_t>(static_cast<size_t>(failed),
-                                             set->manifest.failures.size()),
-                            causes));
   }
-  out.note = fmt::format("{} parts, every one through the print gate",
-                         set->manifest.parts.size());
+  if (!failedNames.empty() || !set->manifest.failures.empty()) {
+    if (firstCause.empty()) firstCause = set->manifest.failures.front();
+    std::string names;
+    for (const std::string& n : failedNames) names += (names.empty() ? "" : ", ") + n;
+    return fail(ErrorCode::PartFailedGate,
+                fmt::format("{} of {} parts failed the print gate or the skin fit and were not "
+                            "written as printable files ({}); first cause, {}; parts.json and "
+                            "report.html give every cause",
+                            std::max(failedNames.size(), set->manifest.failures.size()),
+                            set->manifest.parts.size(), names, firstCause));
+  }
+  out.note = fmt::format("{} parts, every one through the print gate", set->manifest.parts.size());
   return out;
 }
 

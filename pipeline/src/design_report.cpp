@@ -78,11 +78,11 @@ Mesh transformed(const Mesh& mesh, const Rigid3& targetFromSource) {
 }
 
 struct Folder {
-  fs::path dir;
-  std::optional<io::LandmarksDocument> landmarks;
-  std::optional<SubjectParameters> params;
-  std::optional<json> fit;
-  std::optional<json> parts;
+  fs::path dir = {};
+  std::optional<io::LandmarksDocument> landmarks = {};
+  std::optional<SubjectParameters> params = {};
+  std::optional<json> fit = {};
+  std::optional<json> parts = {};
 };
 
 Folder readFolder(const fs::path& dir) {

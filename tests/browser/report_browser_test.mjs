@@ -21,7 +21,7 @@ if (!existsSync(chromiumPath)) {
   console.error(`${chromiumPath} not found: install Debian's chromium (scripts/setup.sh does)`);
   process.exit(1);
 }
-const require = createRequire(path.join(process.env.EXOFIT_NODE_MODULES || ".", "noop.js"));
+const require = createRequire(path.resolve(process.env.EXOFIT_NODE_MODULES || ".", "noop.js"));
 const { chromium } = require("playwright-core");
 
 const failures = [];

@@ -55,7 +55,7 @@ function makeLabel(text, color) {
   const sprite = new THREE.Sprite(
     new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false }),
   );
-  sprite.scale.set(width / 56 * 14, 14, 1);
+  sprite.scale.set((width / 56) * 22, 22, 1);
   sprite.renderOrder = 10;
   return sprite;
 }
@@ -128,7 +128,7 @@ export function startViewer(root, data) {
   const centre = box.getCenter(new THREE.Vector3());
   const size = box.getSize(new THREE.Vector3()).length() || 1000;
   camera.up.set(0, 0, 1);
-  camera.position.copy(centre).add(new THREE.Vector3(0, size * 1.4, size * 0.3));
+  camera.position.copy(centre).add(new THREE.Vector3(0, size * 0.95, size * 0.2));
   controls.target.copy(centre);
   controls.update();
 
