@@ -66,6 +66,18 @@ LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& cen
   };
 }
 
+// The outward skin normal at skin point `p` (central differences of the signed distance just
+// outside the skin); `fallback` where the difference vanishes.
+Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
+  const Vec q = p + 1.0 * fallback;
+  const double h = 0.5;
+  Vec g;
+  for (int k = 0; k < 3; ++k)
+    g[k] =
+        skin.signedDistanceMm(q + h * Vec::Unit(k)) - skin.signedDistanceMm(q - h * Vec::Unit(k));
+  return g.norm() > 1e-9 ? Vec(g.normalized()) : fallback;
+}
+
 // Strap slots near both ends of a C-band: through the band, along the limb axis.
 void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint,
                   const Vec& axisDir, const Vec& centreDir, double widthMm, double coverageRad,
@@ -76,11 +88,15 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
     const Vec dir = std::cos(at) * centreDir + s * std::sin(at) * side;
     const std::optional<Vec> p = skinAlong(skin, axisPoint, dir);
     if (!p) continue;
-    const Vec tangent = axisDir.cross(dir).normalized();
+    // The slot runs along the skin's normal there, not the radial direction: a limb is not a
+    // circle, and a slot oblique to the band leaves a knife edge on one side.
+    const Vec normal = skinNormal(skin, *p, dir);
+    const Vec tangent = axisDir.cross(normal).normalized();
+    const Vec along = normal.cross(tangent).normalized();
     const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
     if (length <= 4.0) continue;
     part.cuts.push_back(
-        boxCut(*p, axisDir, tangent, dir, Vec(0.5 * length, 0.5 * dims.slotWidthMm, 20.0)));
+        boxCut(*p, along, tangent, normal, Vec(0.5 * length, 0.5 * dims.slotWidthMm, 20.0)));
   }
 }
 
@@ -199,6 +215,11 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   ring.splitNormal = side4;
   ring.innerRadiusMm = l.upperArmHalfThicknessMm + l.ringClearanceMm;
   ring.outerWidthMm = c.o.dimensions.ringWidthMm;
+  // The lug's end beyond its bolt hole is a wall like any other: (lug − hole) / 2 ≥ w plus the
+  // meshing allowance plus the rounding of the hole's edges (the default 9 mm lug left 2.8 mm
+  // around an M3 hole).
+  ring.lugLengthMm = std::max(
+      ring.lugLengthMm, ring.boltHoleMm + 2.0 * (c.w + 0.3 * c.o.voxelMm + ring.edgeRadiusMm));
   const double zOuter = 0.5 * ring.outerWidthMm, zInner = 0.5 * innerRingWidthMm(ring);
   double ringSkinClearance = std::numeric_limits<double>::infinity();
   for (double z : {-zInner, -zOuter, 0.0, zOuter, zInner})
@@ -227,7 +248,7 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     addDistalBoss(part, j4, c.o);
     part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
     part.boundsMm = boxAround({s4->pointMm, *end, s4->pointMm + j4.distalTo * s4->outward},
-                              j4.bossRadiusMm + j4.distalLayerMm + c.w + 6.0)
+                              j4.bossRadiusMm + std::max(j4.distalLayerMm, endLayer) + c.w + 6.0)
                         .extend(ringBounds(ring));
     part.skinFitted = true;
     part.notes.push_back(ringNote);
