@@ -5,6 +5,7 @@ exofit_test(kinematics
     forward_kinematics_test.cpp
     parameter_derivation_test.cpp
     parameters_from_landmarks_test.cpp
+    sample_parameters_test.cpp
     scissors_mechanism_test.cpp
     ../support/synthetic_subject.cpp
-  DEPS exofit::kinematics)
+  DEPS exofit::kinematics exofit::io)
