@@ -17,6 +17,7 @@ struct BatchCommandOptions {
   std::string out;
   int jobs = 1;
   bool restart = false;
+  bool skipParts = false;
   long poses = 100000;
   double voxelMm = 1.0;
   CommonOptions common;
@@ -28,6 +29,7 @@ int runBatchCommand(const BatchCommandOptions& o) {
   pipeline::BatchOptions options{.outDir = o.out, .jobs = o.jobs, .resume = !o.restart};
   options.extraDesignArguments = {"--poses", fmt::format("{}", o.poses), "--voxel",
                                   fmt::format("{}", o.voxelMm)};
+  if (o.skipParts) options.extraDesignArguments.emplace_back("--skip-parts");
   const auto progress = [&o](const pipeline::BatchOutcome& r, int done, int total) {
     if (o.common.json) return;
     std::fprintf(stderr, "exofit: [%d/%d] %s: %s%s%s (%.1f s)\n", done, total,
@@ -91,6 +93,7 @@ void addBatchCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--voxel", o->voxelMm, "Resolution of the skin-fitted parts, mm")
       ->check(CLI::Range(0.2, 3.0))
       ->capture_default_str();
+  cmd->add_flag("--skip-parts", o->skipParts, "Stop every design before the parts stage");
   cmd->add_flag("--restart", o->restart, "Run every subject again, even those already done");
   addJsonFlag(*cmd, o->common);
   cmd->callback([&runner, o] { runner = [o] { return runBatchCommand(*o); }; });

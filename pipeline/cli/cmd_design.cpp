@@ -27,6 +27,7 @@ struct DesignCommandOptions {
   long poses = 100000;
   double voxelMm = 1.0;
   bool noCache = false;
+  bool skipParts = false;
   bool quiet = false;
   CommonOptions common;
 };
@@ -73,6 +74,7 @@ int runDesignCommand(const DesignCommandOptions& o) {
   options.subjectId = o.subject;
   options.workspacePoses = o.poses;
   options.useCache = !o.noCache;
+  options.skipParts = o.skipParts;
   options.partVoxelMm = o.voxelMm;
   options.shoulder = o.shoulder == "scissors" ? pipeline::ShoulderChoice::Scissors
                                               : pipeline::ShoulderChoice::Serial;
@@ -176,6 +178,9 @@ void addDesignCommand(CLI::App& app, CommandRunner& runner) {
                   "8x the time of 1 mm)")
       ->check(CLI::Range(0.2, 3.0))
       ->capture_default_str();
+  cmd->add_flag("--skip-parts", o->skipParts,
+                "Stop before the parts stage: landmarks, parameters, fit and report in seconds, "
+                "to check a scan before making parts");
   cmd->add_flag("--no-cache", o->noCache, "Recompute every stage");
   cmd->add_flag("--quiet", o->quiet, "No per-stage lines on stderr");
   addJsonFlag(*cmd, o->common);

@@ -231,6 +231,13 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
   };
 
   for (const Step& step : steps) {
+    if (step.stage == DesignStage::Parts && options.skipParts) {
+      result.stages.push_back(StageRun{
+          .stage = step.stage, .outcome = StageOutcome::NotRun, .note = "skipped (--skip-parts)"});
+      runLog.line("info", "stage parts not run: --skip-parts");
+      if (progress) progress(step.stage, 1.0, "skipped (--skip-parts)");
+      continue;
+    }
     if (result.failure) {
       result.stages.push_back(StageRun{.stage = step.stage, .outcome = StageOutcome::NotRun});
       continue;

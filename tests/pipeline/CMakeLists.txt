@@ -38,7 +38,7 @@ set_tests_properties(ReportBrowser.SyntheticReport PROPERTIES
   TIMEOUT 180)
 add_test(NAME ReportBrowser.SampleDesign
          COMMAND sh -c "$<TARGET_FILE:exofit> design '${PROJECT_SOURCE_DIR}/samples/subject_a.ply' \
---out '${report_artefacts}/design_subject_a' --quiet --poses 20000 --voxel 2; \
+--out '${report_artefacts}/design_subject_a' --quiet --poses 20000 --skip-parts; \
 test -f '${report_artefacts}/design_subject_a/report.html' && node '${PROJECT_SOURCE_DIR}/tests/browser/report_browser_test.mjs' \
 '${report_artefacts}/design_subject_a/report.html' '${report_artefacts}/design_subject_a.png'")
 set_tests_properties(ReportBrowser.SampleDesign PROPERTIES

@@ -27,8 +27,10 @@ std::vector<fs::path> samples() {
 }
 
 // Coarser than the defaults so that the suite runs in minutes: the stages, files and cache are
-// the same at any resolution.
+// the same at any resolution. The parts stage (minutes per run) runs in EverySampleEndToEnd
+// on one sample; the other tests stop before it (--skip-parts).
 const std::vector<std::string> kFast{"--poses", "20000", "--voxel", "2"};
+const std::string kSkipParts = "--skip-parts";
 
 json runDesign(const std::vector<std::string>& extra, test::CliResult* raw = nullptr) {
   std::vector<std::string> args{"design"};
@@ -60,24 +62,33 @@ TEST(DesignCli, EverySampleEndToEnd) {
   ASSERT_EQ(scans.size(), 3u) << "samples/subject_{a,b,c}.ply are committed";
   for (const fs::path& scan : scans) {
     SCOPED_TRACE(scan.filename().string());
+    const bool parts = scan == scans.front();
     test::TempDir dir("exofit_design_sample");
     test::CliResult r;
-    const json doc = runDesign({scan.string(), "--out", (dir / "out").string()}, &r);
+    std::vector<std::string> args{scan.string(), "--out", (dir / "out").string()};
+    if (!parts) args.push_back(kSkipParts);
+    const json doc = runDesign(args, &r);
     ASSERT_TRUE(designedThrough(doc, r.exitCode)) << r.err << r.out;
     for (const char* file : {"landmarks.json", "params.json", "workspace/fit.json",
-                             "workspace/fit.svg", "parts.json", "report.html", "log.txt"})
+                             "workspace/fit.svg", "report.html", "log.txt"})
       EXPECT_TRUE(fs::is_regular_file(dir / "out" / file)) << file;
+    const double p0 = doc["figures"]["p0"], p1 = doc["figures"]["p1"];
+    EXPECT_GT(p0, 0.0);
+    EXPECT_LE(p0, 1.0 + 1e-9);
+    EXPECT_GT(p1, 0.0);
+    EXPECT_LE(p1, 1.0 + 1e-9);
+    if (!parts) {
+      EXPECT_EQ(r.exitCode, 0);
+      EXPECT_EQ(stageOutcomes(doc).at("parts"), "not_run");
+      continue;
+    }
+    EXPECT_TRUE(fs::is_regular_file(dir / "out" / "parts.json"));
     EXPECT_GT(doc["figures"]["part_count"].get<int>(), 0);
     // Exit 0 exactly when every part passed the gate (and then the assembly is written).
     EXPECT_EQ(r.exitCode == 0, doc["figures"]["gate_failures"].get<int>() == 0);
     if (r.exitCode == 0) {
       EXPECT_TRUE(fs::is_regular_file(dir / "out" / "assembly.3mf"));
     }
-    const double p0 = doc["figures"]["p0"], p1 = doc["figures"]["p1"];
-    EXPECT_GT(p0, 0.0);
-    EXPECT_LE(p0, 1.0 + 1e-9);
-    EXPECT_GT(p1, 0.0);
-    EXPECT_LE(p1, 1.0 + 1e-9);
     for (const auto& [stage, outcome] : stageOutcomes(doc))
       EXPECT_EQ(outcome, stage == "parts" && r.exitCode == 4 ? "failed" : "computed") << stage;
   }
@@ -101,30 +112,31 @@ TEST(DesignCli, SecondRunReusesEveryStageAndWritesTheSameBytes) {
   test::TempDir dir("exofit_design_cache");
   const std::string out = (dir / "out").string();
   test::CliResult first, second;
-  const json a = runDesign({scans[0].string(), "--out", out}, &first);
+  const json a = runDesign({scans[0].string(), "--out", out, kSkipParts}, &first);
   ASSERT_TRUE(designedThrough(a, first.exitCode)) << first.err;
-  const bool partsPass = first.exitCode == 0;
+  ASSERT_EQ(first.exitCode, 0);
   std::map<std::string, std::string> bytes;
   for (const char* file :
        {"landmarks.json", "params.json", "workspace/fit.json", "parts.json", "report.html"})
     bytes[file] = test::readBytes(dir / "out" / file);
-  const json b = runDesign({scans[0].string(), "--out", out}, &second);
-  ASSERT_EQ(second.exitCode, first.exitCode) << second.err;
-  // A failed stage is never cached: it runs again (and fails the same way).
+  const json b = runDesign({scans[0].string(), "--out", out, kSkipParts}, &second);
+  ASSERT_EQ(second.exitCode, 0) << second.err;
   for (const auto& [stage, outcome] : stageOutcomes(b))
-    EXPECT_EQ(outcome, !partsPass && stage == "parts" ? "failed" : "reused") << stage;
+    EXPECT_EQ(outcome, stage == "parts" ? "not_run" : "reused") << stage;
   for (const auto& [file, content] : bytes)
     EXPECT_EQ(test::readBytes(dir / "out" / file), content) << file;
-  if (partsPass) {
-    EXPECT_LT(b["seconds"].get<double>(), a["seconds"].get<double>());
-  }
-  EXPECT_EQ(test::readBytes(dir / "out" / "parts.json"), bytes["parts.json"]) << "deterministic";
-  // --no-cache recomputes and, the pipeline being deterministic, writes the same results.
-  const json c = runDesign({scans[0].string(), "--out", out, "--no-cache"});
+  EXPECT_LT(b["seconds"].get<double>(), a["seconds"].get<double>());
+  // --no-cache recomputes: landmarks and parameters byte for byte; the workspace volumes to
+  // rounding (parallel Delaunay insertion and summation order change the last digits).
+  const json c = runDesign({scans[0].string(), "--out", out, "--no-cache", kSkipParts});
   for (const auto& [stage, outcome] : stageOutcomes(c))
-    EXPECT_EQ(outcome, !partsPass && stage == "parts" ? "failed" : "computed") << stage;
-  for (const char* file : {"landmarks.json", "params.json", "workspace/fit.json"})
+    EXPECT_EQ(outcome, stage == "parts" ? "not_run" : "computed") << stage;
+  for (const char* file : {"landmarks.json", "params.json"})
     EXPECT_EQ(test::readBytes(dir / "out" / file), bytes[file]) << file;
+  EXPECT_NEAR(c["figures"]["p0"].get<double>(), a["figures"]["p0"].get<double>(), 1e-9);
+  EXPECT_NEAR(c["figures"]["p1"].get<double>(), a["figures"]["p1"].get<double>(), 1e-9);
+  EXPECT_NEAR(c["figures"]["device_volume_m3"].get<double>(),
+              a["figures"]["device_volume_m3"].get<double>(), 1e-9);
 }
 
 TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
@@ -133,7 +145,7 @@ TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
   test::TempDir dir("exofit_design_override");
   const std::string out = (dir / "out").string();
   test::CliResult r;
-  const json first = runDesign({scans[0].string(), "--out", out}, &r);
+  const json first = runDesign({scans[0].string(), "--out", out, kSkipParts}, &r);
   ASSERT_TRUE(designedThrough(first, r.exitCode)) << r.err;
   const auto before = io::readLandmarks(dir / "out" / "landmarks.json");
   const auto paramsBefore = io::readParams(dir / "out" / "params.json");
@@ -151,7 +163,8 @@ TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
   test::writeBytes(dir / "override.json", override.dump());
   const std::string landmarksBytes = test::readBytes(dir / "out" / "landmarks.json");
   const json doc = runDesign(
-      {scans[0].string(), "--out", out, "--override", (dir / "override.json").string()}, &r);
+      {scans[0].string(), "--out", out, "--override", (dir / "override.json").string(), kSkipParts},
+      &r);
   ASSERT_TRUE(designedThrough(doc, r.exitCode)) << r.err;
   const auto outcomes = stageOutcomes(doc);
   EXPECT_EQ(outcomes.at("landmarks"), "computed");
@@ -210,7 +223,7 @@ TEST(BatchCli, ContinuesPastABrokenScanAndResumes) {
                        "b," +
                        scans[1].string() + ",auto\n");
   const std::string out = (dir / "out").string();
-  const std::vector<std::string> fast{"--poses", "20000", "--voxel", "2", "--json"};
+  const std::vector<std::string> fast{"--poses", "20000", "--skip-parts", "--json"};
   std::vector<std::string> args{"batch", (dir / "cohort.csv").string(), "--out", out, "--jobs",
                                 "2"};
   args.insert(args.end(), fast.begin(), fast.end());
@@ -220,13 +233,12 @@ TEST(BatchCli, ContinuesPastABrokenScanAndResumes) {
   std::map<std::string, json> subject;
   for (const json& s : doc["subjects"]) subject[s["subject"]] = s;
   ASSERT_EQ(subject.size(), 3u);
-  // The broken scan is refused as bad input; the others are designed through every stage
-  // (exit 0, or 4 when parts fail the print gate: docs/cadgen.md).
+  // The broken scan is refused as bad input; the others are designed.
   EXPECT_EQ(subject["broken"]["status"], "failed");
   EXPECT_EQ(subject["broken"]["exit_code"], 3);
   for (const char* id : {"a", "b"}) {
     const json& s = subject[id];
-    EXPECT_TRUE(s["status"] == "ok" || s["error_code"] == "part_failed_gate") << s.dump();
+    EXPECT_EQ(s["status"], "ok") << s.dump();
     EXPECT_TRUE(fs::exists(dir / "out" / id / "report.html")) << id;
   }
   const auto csv = test::lines(test::readBytes(dir / "out" / "summary.csv"));

@@ -47,6 +47,7 @@ struct DesignOptions {
                                          // automatic hull radius: docs/workspace.md)
   ShoulderChoice shoulder = ShoulderChoice::Serial;  // shoulder of the parts
   double partVoxelMm = 1.0;  // level-set resolution of the skin-fitted parts (docs/design.md)
+  bool skipParts = false;  // stop before the parts stage (landmarks, fit and report only)
   bool useCache = true;                  // false: recompute every stage
   int threads = 0;                       // worker threads; 0 = all cores
   std::string subjectId = {};            // empty = the scan's file stem
