@@ -8,26 +8,43 @@ configure_file(include/exofit/pipeline/version.h.in
 add_library(exofit_pipeline_version INTERFACE)
 target_include_directories(exofit_pipeline_version INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
-# The stages as library calls (the CLI and `exofit design` share them).
+add_subdirectory(report)
+
+# The pipeline library: the stages as library calls (the CLI commands and `exofit design`
+# share them), the design run with its stage cache, the report and batch runs.
 exofit_module(pipeline
   SOURCES
+    src/batch.cpp
+    src/design.cpp
+    src/design_landmarks.cpp
+    src/design_parts.cpp
+    src/design_report.cpp
+    src/design_workspace.cpp
     src/part_design.cpp
+    src/report_html.cpp
+    src/stage_cache.cpp
+    ${EXOFIT_REPORT_ASSETS_CPP}
   PUBLIC_DEPS exofit::core exofit::cadgen
-  PRIVATE_DEPS exofit::io fmt::fmt)
+  PRIVATE_DEPS exofit::io exofit::kinematics exofit::landmarks exofit::workspace
+               exofit_pipeline_version nlohmann_json::nlohmann_json fmt::fmt)
+set_source_files_properties(${EXOFIT_REPORT_ASSETS_CPP} PROPERTIES GENERATED TRUE)
+add_dependencies(exofit_pipeline exofit_report_assets)
 
 add_executable(exofit
   cli/main.cpp
   cli/cli_support.cpp
   cli/report_json.cpp
   cli/cmd_inspect.cpp
+  cli/cmd_batch.cpp
+  cli/cmd_design.cpp
+  cli/cmd_landmarks.cpp
+  cli/cmd_fit.cpp
+  cli/cmd_mocap.cpp
   cli/cmd_mannequin.cpp
   cli/cmd_check.cpp
   cli/cmd_cadgen.cpp
   cli/part_output.cpp
   cli/ssm_output.cpp
-  cli/cmd_landmarks.cpp
-  cli/cmd_fit.cpp
-  cli/cmd_mocap.cpp
   cli/cmd_simulate_scan.cpp
   cli/cmd_volume.cpp
   cli/cmd_workspace.cpp
@@ -37,10 +54,9 @@ add_executable(exofit
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp
   cli/kinematics_json.cpp)
-target_link_libraries(exofit PRIVATE exofit::core exofit::io exofit::kinematics exofit::landmarks
-                                     exofit::workspace exofit::mannequin exofit::cadgen
-                                     exofit::pipeline
-                                     exofit_pipeline_version
+target_link_libraries(exofit PRIVATE exofit::pipeline exofit::core exofit::io exofit::kinematics
+                                     exofit::landmarks exofit::workspace exofit::cadgen
+                                     exofit::mannequin exofit_pipeline_version
                                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 exofit_apply_warnings(exofit)
 set_target_properties(exofit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

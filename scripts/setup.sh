@@ -4,6 +4,7 @@
 # configures and builds. Idempotent; runs as root or through sudo.
 #
 #   scripts/setup.sh [--build-dir DIR] [--sanitize] [--werror] [--debug] [--no-build]
+# (--sanitize: Debug with ASan+UBSan; benchmarks and slow-labelled tests not built)
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -13,7 +14,7 @@ build=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
-    --sanitize) cmake_args+=(-DEXOFIT_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug); shift ;;
+    --sanitize) cmake_args+=(-DEXOFIT_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DEXOFIT_BUILD_BENCH=OFF -DEXOFIT_BUILD_SLOW_TESTS=OFF); shift ;;
     --werror) cmake_args+=(-DEXOFIT_WERROR=ON); shift ;;
     --debug) cmake_args+=(-DCMAKE_BUILD_TYPE=Debug); shift ;;
     --no-build) build=0; shift ;;
@@ -31,7 +32,13 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3-numpy python3-scipy
+  # the report's browser test (headless Chromium, driven by playwright-core)
+  chromium
 )
+# The report viewer is bundled at build time with Node.js tools from the npm registry. A machine
+# that already has node and npm (e.g. from NodeSource) keeps them; otherwise Debian's packages.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

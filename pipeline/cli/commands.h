@@ -7,6 +7,8 @@
 namespace exofit::cli {
 
 void addInspectCommand(CLI::App& app, CommandRunner& runner);
+void addDesignCommand(CLI::App& app, CommandRunner& runner);
+void addBatchCommand(CLI::App& app, CommandRunner& runner);
 void addMannequinCommand(CLI::App& app, CommandRunner& runner);
 void addCheckCommand(CLI::App& app, CommandRunner& runner);
 void addCadgenCommand(CLI::App& app, CommandRunner& runner);
