@@ -449,10 +449,15 @@ Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
         fmt::format("Stopped at the {} stage: {}", designStageName(failed->stage), failed->note);
   } else {
     doc.status = figures.gateFailures > 0 || figures.landmarkStatus != "ok" ? 2 : 1;
+    bool partsRun = true;
+    for (const StageRun& r : soFar.stages)
+      if (r.stage == DesignStage::Parts && r.outcome == StageOutcome::NotRun) partsRun = false;
     doc.statusText = fmt::format(
-        "{} arm · landmarks {} · P(0) {:.2f}, P(1) {:.2f} · {} parts, {} failing the print gate",
-        figures.side, figures.landmarkStatus == "ok" ? "found" : "found, some doubtful", figures.p0,
-        figures.p1, figures.partCount, figures.gateFailures);
+        "{} arm · landmarks {} · P(0) {:.2f}, P(1) {:.2f} · {}", figures.side,
+        figures.landmarkStatus == "ok" ? "found" : "found, some doubtful", figures.p0, figures.p1,
+        partsRun ? fmt::format("{} parts, {} failing the print gate", figures.partCount,
+                               figures.gateFailures)
+                 : std::string("parts not made (--skip-parts)"));
   }
   addScanAndLandmarks(c, f, doc);
   if (f.landmarks) {

@@ -74,6 +74,8 @@ try {
     await page.waitForFunction((s) => window.exofitViewer.frames() > s + 2, start);
   };
 
+  // The page as it opens (before the toggles and the pick below change it).
+  await page.screenshot({ path: screenshotPath.replace(/\.png$/, "") + "_initial.png" });
   const ink = await inkShare();
   check(ink > 0.02, `3D view is not blank (${(ink * 100).toFixed(1)} % of pixels drawn)`);
   const layers = await page.evaluate(() => window.exofitViewer.layers());
