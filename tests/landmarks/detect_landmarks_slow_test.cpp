@@ -109,11 +109,17 @@ TEST(DetectLandmarks, OverrideReplacesLandmarkAndDownstreamFollows) {
   ASSERT_TRUE(overridden);
   const LandmarkResult& r = overridden->result;
   EXPECT_EQ(r.landmarks.at(LandmarkId::P2).source, LandmarkSource::Override);
-  // P2 lies on the coronal plane B: the override's lateral and vertical coordinates are kept.
-  EXPECT_NEAR(r.landmarks.at(LandmarkId::P2).positionMm.x(), moved.x(), 1e-6);
-  EXPECT_NEAR(r.landmarks.at(LandmarkId::P2).positionMm.y(), moved.y(), 1e-6);
-  // Reading (b): P4 is on L2, the vertical through P2; P3 moved with L3.
-  EXPECT_NEAR(r.landmarks.at(LandmarkId::P4).positionMm.x(), moved.x(), 1e-6);
+  // P2 lies on the coronal plane B: the override's lateral and vertical coordinates, in the
+  // body frame (which is not the MakeHuman file's axes exactly), are kept.
+  const Rigid3& bodyFromScan = r.frame.bodyFromScan;
+  const Eigen::Vector3d p2Body = bodyFromScan * r.landmarks.at(LandmarkId::P2).positionMm;
+  const Eigen::Vector3d movedBody = bodyFromScan * moved;
+  EXPECT_NEAR(p2Body.x(), movedBody.x(), 1e-6);
+  EXPECT_NEAR(p2Body.z(), movedBody.z(), 1e-6);
+  // Reading (b): P4 is on L2, the vertical through P2 (same lateral coordinate); P3 moved
+  // with L3.
+  const Eigen::Vector3d p4Body = bodyFromScan * r.landmarks.at(LandmarkId::P4).positionMm;
+  EXPECT_NEAR(p4Body.x(), p2Body.x(), 1e-6);
   EXPECT_GT((r.landmarks.at(LandmarkId::P3).positionMm -
              detected->result.landmarks.at(LandmarkId::P3).positionMm)
                 .norm(),
