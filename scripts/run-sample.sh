@@ -8,5 +8,10 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh --build-dir build
 sample=${1:-samples/subject_a.ply}
 out=out/$(basename "${sample%.*}")
-build/bin/exofit design "$sample" --out "$out"
-echo "Report: $PWD/$out/report.html (open it in a browser; it works offline)"
+status=0
+build/bin/exofit design "$sample" --out "$out" || status=$?
+# The report is written also when a stage fails (it says where and why).
+if [[ -f "$out/report.html" ]]; then
+  echo "Report: $PWD/$out/report.html (open it in a browser; it works offline)"
+fi
+exit "$status"
