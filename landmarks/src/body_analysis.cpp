@@ -32,19 +32,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
-// Smallest-eigenvalue eigenvector of the area-weighted normal covariance, and λ0/λ1.
-std::pair<Eigen::Vector3d, double> tubeAxis(const SurfaceSample& s, const std::vector<char>* use) {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (use && !(*use)[static_cast<std::size_t>(i)]) continue;
-    const Eigen::Vector3d n = s.normals.row(i);
-    m += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
-  const Eigen::Vector3d ev = eig.eigenvalues();
-  return {eig.eigenvectors().col(0), ev(0) / std::max(ev(1), 1e-12)};
-}
-
 // Trimmed mean distance between the reflected subset and the sample (mm).
 double mirrorResidual(const SurfaceSample& s, const PointIndex& index,
                       const std::vector<int>& subset, const Eigen::Vector3d& n, double d,
@@ -407,36 +394,17 @@ Eigen::Vector3d row3(const Vertices& v, Eigen::Index i) { return v.row(i).transp
 
 }  // namespace
 
-Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& options) {
+// Steps 1–5 with the trunk's axis taken along `vertical` (nullopt: the given frame of `options`).
+Result<BodyAnalysis> analyseAlong(const Mesh& scan, const LandmarkOptions& options,
+                                  const SurfaceSample& s, const PointIndex& index,
+                                  const Eigen::Vector3d& centroid,
+                                  std::optional<Eigen::Vector3d> vertical) {
   BodyAnalysis out;
-  if (scan.faceCount() < 100)
-    return fail(
-        ErrorCode::NotABody,
-        fmt::format("the scan has {} triangles; a body scan has thousands", scan.faceCount()));
-  const Eigen::AlignedBox3d box = boundingBox(scan.vertices);
-  if (box.sizes().maxCoeff() < 250.0)
-    return fail(ErrorCode::NotABody,
-                fmt::format("the scan is {:.0f} mm across at most; a torso with an arm is at least "
-                            "~400 mm (wrong --units?)",
-                            box.sizes().maxCoeff()));
-  out.sample = sampleSurface(scan, options.sampleSpacingMm);
-  const SurfaceSample& s = out.sample;
-  if (s.size() < 500)
-    return fail(ErrorCode::NotABody, "the scan has too little surface to be a body");
-  PointIndex index(s.points);
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    centroid += s.area[static_cast<std::size_t>(i)] * row3(s.points, i);
-    total += s.area[static_cast<std::size_t>(i)];
-  }
-  centroid /= total;
-
   // Steps 1–2: unsigned axes of T (x lateral, y antero-posterior, z vertical).
   Eigen::Vector3d tx, ty, tz;
   double eigenRatio = 0.0;
   MirrorPlane plane;
-  const bool given = options.givenFrame.has_value();
+  const bool given = !vertical.has_value();
   if (given) {
     const Eigen::Matrix3d r = options.givenFrame->bodyFromScan.linear();
     tx = r.row(0).transpose();
@@ -448,15 +416,7 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
     const Eigen::Vector3d originScan = options.givenFrame->bodyFromScan.inverse().translation();
     plane = {tx, tx.dot(originScan), mirrorResidual(s, index, all, tx, tx.dot(originScan), 0.5)};
   } else {
-    auto [axis, ratio] = tubeAxis(s, nullptr);
-    eigenRatio = ratio;
-    // An upright trunk's normals lie mostly horizontal; normals spread evenly over all directions
-    // (a ball, a blob) leave no vertical to find.
-    if (ratio > 0.9)
-      return fail(ErrorCode::NotABody,
-                  fmt::format("the surface has no long axis (its normals point evenly in every "
-                              "direction, variance ratio {:.2f}): not a torso with an arm",
-                              ratio));
+    const Eigen::Vector3d axis = *vertical;
     plane = findMidSagittal(s, index, axis);
     tx = plane.normal;
     tz = (axis - axis.dot(tx) * tx).normalized();
@@ -675,6 +635,18 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
     zT = (v.x() * e1 + v.y() * e2).normalized();
     if (zT.z() < 0) zT = -zT;
   }
+  if (!given) {
+    // The vertical cue: how little the trunk's normals vary along the vertical found, relative
+    // to the next direction (the trunk alone is the tube; λ0/λ1 when zT is its axis).
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    for (int i : trunkIdx) {
+      const Eigen::Vector3d n = tFromScan * row3(s.normals, i);
+      m += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+    eigenRatio = zT.dot(m * zT) / std::max(eig.eigenvalues()(1), 1e-12);
+  }
+  out.postureScore = best->score;
   const Eigen::Vector3d upT = best->upSign * zT;
   const Eigen::Vector3d antT = best->anteriorSign * zT.cross(xT).normalized();
   const Eigen::Matrix3d scanFromT = tFromScan.transpose();
@@ -710,14 +682,85 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
   const double cSide =
       options.side != SideRequest::Auto ? 1.0 : clamp01(0.5 + (best->score - second));
   out.confidence = cVertical * cSymmetry * cPosture * cSide;
-  out.notes.push_back(
-      fmt::format("vertical: normal-variance ratio {:.2f} (factor {:.2f})", eigenRatio, cVertical));
+  out.notes.push_back(fmt::format("vertical: trunk normal-variance ratio {:.2f} (factor {:.2f})",
+                                  eigenRatio, cVertical));
   out.notes.push_back(fmt::format("mid-sagittal mirror residual {:.1f} mm (factor {:.2f})",
                                   plane.residualMm, cSymmetry));
   out.notes.push_back(fmt::format("scanned arm: {} (factor {:.2f})", best->reason, cPosture));
   out.notes.push_back(fmt::format("side {}: other side's posture score {:.2f} (factor {:.2f})",
                                   sideName(out.side), second, cSide));
   return out;
+}
+
+Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& options) {
+  if (scan.faceCount() < 100)
+    return fail(
+        ErrorCode::NotABody,
+        fmt::format("the scan has {} triangles; a body scan has thousands", scan.faceCount()));
+  const Eigen::AlignedBox3d box = boundingBox(scan.vertices);
+  if (box.sizes().maxCoeff() < 250.0)
+    return fail(ErrorCode::NotABody,
+                fmt::format("the scan is {:.0f} mm across at most; a torso with an arm is at least "
+                            "~400 mm (wrong --units?)",
+                            box.sizes().maxCoeff()));
+  SurfaceSample s = sampleSurface(scan, options.sampleSpacingMm);
+  if (s.size() < 500)
+    return fail(ErrorCode::NotABody, "the scan has too little surface to be a body");
+  PointIndex index(s.points);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    centroid += s.area[static_cast<std::size_t>(i)] * row3(s.points, i);
+    total += s.area[static_cast<std::size_t>(i)];
+  }
+  centroid /= total;
+
+  const auto withSample = [&](Result<BodyAnalysis> r) -> Result<BodyAnalysis> {
+    if (r) r->sample = std::move(s);
+    return r;
+  };
+  if (options.givenFrame) return withSample(analyseAlong(scan, options, s, index, centroid, {}));
+
+  // Step 1: the vertical is the direction of least normal variance of an upright trunk. A torso
+  // cropped short (no head, no belly) is not much longer than it is wide, and the posed arm's
+  // normals add to the count, so that direction can be another body axis: the other two
+  // principal directions are tried too, and the one under which an arm in the scan posture is
+  // found with the highest frame confidence wins.
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const Eigen::Vector3d n = s.normals.row(i);
+    m += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  const double ratio = eig.eigenvalues()(0) / std::max(eig.eigenvalues()(1), 1e-12);
+  // An upright trunk's normals lie mostly horizontal; normals spread evenly over all directions
+  // (a ball, a blob) leave no vertical to find.
+  if (ratio > 0.9)
+    return fail(ErrorCode::NotABody,
+                fmt::format("the surface has no long axis (its normals point evenly in every "
+                            "direction, variance ratio {:.2f}): not a torso with an arm",
+                            ratio));
+  Result<BodyAnalysis> first =
+      analyseAlong(scan, options, s, index, centroid, Eigen::Vector3d(eig.eigenvectors().col(0)));
+  // A clear answer along the first axis is kept (the common case costs one pass).
+  if (first && first->postureScore >= 0.5 && first->confidence >= 0.3)
+    return withSample(std::move(first));
+  std::optional<Result<BodyAnalysis>> best;
+  if (first) best = std::move(first);
+  for (int k = 1; k < 3; ++k) {
+    Result<BodyAnalysis> r =
+        analyseAlong(scan, options, s, index, centroid, Eigen::Vector3d(eig.eigenvectors().col(k)));
+    if (!r) continue;
+    if (!best || !*best || r->confidence > (*best)->confidence) best = std::move(r);
+  }
+  if (best && *best) {
+    (*best)->notes.push_back(
+        "vertical: the direction of least normal variance of the whole scan gave no clear arm "
+        "in the scan posture; the principal direction with the highest frame confidence was "
+        "taken");
+    return withSample(std::move(*best));
+  }
+  return first;  // every axis failed: the error of the most likely one
 }
 
 }  // namespace exofit::landmarks::detail

@@ -44,6 +44,7 @@ struct BodyAnalysis {
   Eigen::Vector3d originMm = Eigen::Vector3d::Zero();  // on the mid-sagittal plane
   Side side = Side::Right;
   double confidence = 0.0;
+  double postureScore = 0.0;       // how well the scanned arm fits the scan posture, 0–1
   std::vector<std::string> notes;  // what each confidence factor was
   ArmSkeleton arm;                 // the scanned arm
   double symmetryResidualMm = 0.0;
