@@ -394,11 +394,13 @@ Eigen::Vector3d row3(const Vertices& v, Eigen::Index i) { return v.row(i).transp
 
 }  // namespace
 
-// Steps 1–5 with the trunk's axis taken along `vertical` (nullopt: the given frame of `options`).
+// Steps 1–5 with the trunk's axis taken along `vertical` (nullopt: the given frame of `options`)
+// and the mid-sagittal plane `knownPlane` (nullptr: searched for).
 Result<BodyAnalysis> analyseAlong(const Mesh& scan, const LandmarkOptions& options,
                                   const SurfaceSample& s, const PointIndex& index,
                                   const Eigen::Vector3d& centroid,
-                                  std::optional<Eigen::Vector3d> vertical) {
+                                  std::optional<Eigen::Vector3d> vertical,
+                                  const MirrorPlane* knownPlane = nullptr) {
   BodyAnalysis out;
   // Steps 1–2: unsigned axes of T (x lateral, y antero-posterior, z vertical).
   Eigen::Vector3d tx, ty, tz;
@@ -417,7 +419,7 @@ Result<BodyAnalysis> analyseAlong(const Mesh& scan, const LandmarkOptions& optio
     plane = {tx, tx.dot(originScan), mirrorResidual(s, index, all, tx, tx.dot(originScan), 0.5)};
   } else {
     const Eigen::Vector3d axis = *vertical;
-    plane = findMidSagittal(s, index, axis);
+    plane = knownPlane ? *knownPlane : findMidSagittal(s, index, axis);
     tx = plane.normal;
     tz = (axis - axis.dot(tx) * tx).normalized();
     ty = tz.cross(tx);
@@ -753,11 +755,28 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
     if (!r) continue;
     if (!best || !*best || r->confidence > (*best)->confidence) best = std::move(r);
   }
+  if (!best || !*best || (*best)->postureScore < 0.5) {
+    // Still no clear arm: the body's vertical lies in the mid-sagittal plane, but a torso that is
+    // neither long nor symmetric front to back need not have it along a principal direction.
+    // The plane is found once and the vertical swept through it every 15°.
+    const MirrorPlane plane = findMidSagittal(s, index, eig.eigenvectors().col(0));
+    const Eigen::Vector3d e1 = plane.normal.unitOrthogonal(), e2 = plane.normal.cross(e1);
+    for (int k = 0; k < 12; ++k) {
+      const double theta = k * std::numbers::pi / 12.0;
+      Result<BodyAnalysis> r =
+          analyseAlong(scan, options, s, index, centroid,
+                       Eigen::Vector3d(std::cos(theta) * e1 + std::sin(theta) * e2), &plane);
+      if (!r) continue;
+      const bool clear = r->postureScore >= 0.5 && r->confidence >= 0.3;
+      if (!best || !*best || r->confidence > (*best)->confidence) best = std::move(r);
+      if (clear) break;
+    }
+  }
   if (best && *best) {
     (*best)->notes.push_back(
         "vertical: the direction of least normal variance of the whole scan gave no clear arm "
-        "in the scan posture; the principal direction with the highest frame confidence was "
-        "taken");
+        "in the scan posture; of the other principal directions and the directions swept "
+        "through the mid-sagittal plane, the one with the highest frame confidence was taken");
     return withSample(std::move(*best));
   }
   return first;  // every axis failed: the error of the most likely one
