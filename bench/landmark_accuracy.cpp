@@ -5,7 +5,9 @@
 //
 //   exofit_landmark_accuracy [--makehuman DIR] [--pair SCAN TRUTH.json]... [--transforms N]
 //                            [--noise SIGMA_MM,...] [--seed N] [--simulate] [--spacing MM]
-//                            [--verbose]
+//                            [--verbose] [--readings vertical,midpoint]
+//                            [--gh deltoid_midpoint|humerus_axis] [--elbow fold_line|axes_crossing]
+//                            [--wrist section_centroid|forearm_axis] [--debug DIR]
 //
 // Bodies: the MakeHuman posed samples (DIR/NAME.ply + NAME.json, truth = the rig's joints; P1 is
 // compared with SC_skin_anterior and SC in the coronal plane only, see the data's SOURCE.md) and
@@ -167,6 +169,9 @@ int main(int argc, char** argv) {
   std::vector<double> noise{0.0, 1.0, 2.0};
   bool simulate = false, verbose = false;
   double spacing = 2.0;
+  std::vector<P4Reading> readings{P4Reading::Vertical, P4Reading::Midpoint};
+  LandmarkOptions base;
+  fs::path debugDir;  // the debug pictures of every run, DIR/<body>_<run>_<reading>/
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--makehuman" && i + 1 < argc) {
@@ -183,6 +188,42 @@ int main(int argc, char** argv) {
       verbose = true;
     } else if (k == "--spacing" && i + 1 < argc) {
       spacing = std::atof(argv[++i]);
+    } else if (k == "--readings" && i + 1 < argc) {
+      readings.clear();
+      const std::string list = argv[++i];
+      for (std::size_t p = 0; p < list.size();) {
+        const std::size_t q = list.find(',', p);
+        const auto r = parseP4Reading(list.substr(p, q - p));
+        if (!r) {
+          std::fprintf(stderr, "--readings: vertical or midpoint\n");
+          return 2;
+        }
+        readings.push_back(*r);
+        p = q == std::string::npos ? list.size() : q + 1;
+      }
+    } else if (k == "--gh" && i + 1 < argc) {
+      const auto r = parseGhRule(argv[++i]);
+      if (!r) {
+        std::fprintf(stderr, "--gh: deltoid_midpoint or humerus_axis\n");
+        return 2;
+      }
+      base.gh = *r;
+    } else if (k == "--elbow" && i + 1 < argc) {
+      const auto r = parseElbowRule(argv[++i]);
+      if (!r) {
+        std::fprintf(stderr, "--elbow: fold_line or axes_crossing\n");
+        return 2;
+      }
+      base.elbow = *r;
+    } else if (k == "--wrist" && i + 1 < argc) {
+      const auto r = parseWristRule(argv[++i]);
+      if (!r) {
+        std::fprintf(stderr, "--wrist: section_centroid or forearm_axis\n");
+        return 2;
+      }
+      base.wrist = *r;
+    } else if (k == "--debug" && i + 1 < argc) {
+      debugDir = argv[++i];
     } else if (k == "--seed" && i + 1 < argc) {
       seed = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (k == "--noise" && i + 1 < argc) {
@@ -207,7 +248,6 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> signedSeg;
     int runs = 0, failures = 0, wrongSide = 0;
   };
-  const P4Reading readings[] = {P4Reading::Vertical, P4Reading::Midpoint};
   std::map<P4Reading, Tally> tallies;
   std::mt19937 g(seed);
   int scanIndex = 0;
@@ -248,7 +288,13 @@ int main(int argc, char** argv) {
           auto& signedSeg = tally.signedSeg;
           ++tally.runs;
           landmarks::LandmarkStageOptions options;
+          options.detection = base;
           options.detection.p4 = reading;
+          if (!debugDir.empty()) {
+            options.pictures = landmarks::DebugPictures::Files;
+            options.debugDir =
+                debugDir / fmt::format("{}_{}_{}", b.name, scanIndex, p4ReadingName(reading));
+          }
           const auto found = landmarks::runLandmarkStage(scan, options);
           if (!found) {
             ++tally.failures;
@@ -316,7 +362,11 @@ int main(int argc, char** argv) {
     const auto& err = tally.err;
     const auto& signedSeg = tally.signedSeg;
     const int runs = tally.runs, failures = tally.failures, wrongSide = tally.wrongSide;
-    std::printf("\n### P4 reading: %s\n\n", std::string(p4ReadingName(reading)).c_str());
+    std::printf("\n### P4 reading: %s (GH rule %s, elbow rule %s, wrist rule %s)\n\n",
+                std::string(p4ReadingName(reading)).c_str(),
+                std::string(ghRuleName(base.gh)).c_str(),
+                std::string(elbowRuleName(base.elbow)).c_str(),
+                std::string(wristRuleName(base.wrist)).c_str());
     std::printf(
         "%d bodies × %zu noise levels × %d %s = %d runs; %d failed (%.1f %%); "
         "side wrong %d times\n\n",

@@ -56,6 +56,39 @@ std::optional<AxillaProjection> parseAxillaProjection(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view ghRuleName(GhRule r) {
+  return r == GhRule::DeltoidMidpoint ? "deltoid_midpoint" : "humerus_axis";
+}
+
+std::optional<GhRule> parseGhRule(std::string_view text) {
+  const std::string t = lower(text);
+  if (t == "deltoid_midpoint") return GhRule::DeltoidMidpoint;
+  if (t == "humerus_axis") return GhRule::HumerusAxis;
+  return std::nullopt;
+}
+
+std::string_view elbowRuleName(ElbowRule r) {
+  return r == ElbowRule::FoldLine ? "fold_line" : "axes_crossing";
+}
+
+std::optional<ElbowRule> parseElbowRule(std::string_view text) {
+  const std::string t = lower(text);
+  if (t == "fold_line") return ElbowRule::FoldLine;
+  if (t == "axes_crossing") return ElbowRule::AxesCrossing;
+  return std::nullopt;
+}
+
+std::string_view wristRuleName(WristRule r) {
+  return r == WristRule::SectionCentroid ? "section_centroid" : "forearm_axis";
+}
+
+std::optional<WristRule> parseWristRule(std::string_view text) {
+  const std::string t = lower(text);
+  if (t == "section_centroid") return WristRule::SectionCentroid;
+  if (t == "forearm_axis") return WristRule::ForearmAxis;
+  return std::nullopt;
+}
+
 std::string_view sideRequestName(SideRequest s) {
   switch (s) {
     case SideRequest::Auto:

@@ -29,6 +29,9 @@ json optionsJson(const LandmarkOptions& o) {
           {"p4", std::string(p4ReadingName(o.p4))},
           {"l3", std::string(l3SenseName(o.l3))},
           {"axilla_projection", std::string(axillaProjectionName(o.axilla))},
+          {"gh_rule", std::string(ghRuleName(o.gh))},
+          {"elbow_rule", std::string(elbowRuleName(o.elbow))},
+          {"wrist_rule", std::string(wristRuleName(o.wrist))},
           {"sample_spacing_mm", o.sampleSpacingMm},
           {"silhouette_pixel_mm", o.silhouettePixelMm},
           {"sc_depth_mm", o.scDepthMm},
@@ -64,6 +67,31 @@ Result<LandmarkOptions> optionsFrom(const json& j) {
   o.p4 = *r4;
   o.l3 = *r3;
   o.axilla = *ra;
+  // Added after schema version 1 was first written: absent means the rule of that time.
+  if (j.contains("gh_rule")) {
+    const auto g =
+        j["gh_rule"].is_string() ? parseGhRule(j["gh_rule"].get<std::string>()) : std::nullopt;
+    if (!g)
+      return fail(ErrorCode::SchemaMismatch,
+                  "landmarks.options.gh_rule must be \"deltoid_midpoint\" or \"humerus_axis\"");
+    o.gh = *g;
+  }
+  if (j.contains("elbow_rule")) {
+    const auto e = j["elbow_rule"].is_string() ? parseElbowRule(j["elbow_rule"].get<std::string>())
+                                               : std::nullopt;
+    if (!e)
+      return fail(ErrorCode::SchemaMismatch,
+                  "landmarks.options.elbow_rule must be \"fold_line\" or \"axes_crossing\"");
+    o.elbow = *e;
+  }
+  if (j.contains("wrist_rule")) {
+    const auto r = j["wrist_rule"].is_string() ? parseWristRule(j["wrist_rule"].get<std::string>())
+                                               : std::nullopt;
+    if (!r)
+      return fail(ErrorCode::SchemaMismatch,
+                  "landmarks.options.wrist_rule must be \"section_centroid\" or \"forearm_axis\"");
+    o.wrist = *r;
+  }
   double* slots[] = {&o.sampleSpacingMm, &o.silhouettePixelMm, &o.scDepthMm, &o.bulgeScaleMm,
                      &o.minConfidence};
   const char* names[] = {"sample_spacing_mm", "silhouette_pixel_mm", "sc_depth_mm",

@@ -274,8 +274,26 @@ Status shoulderCentre(Work& w) {
   w.put(LandmarkId::P6, p6,
         {c, fallback ? "nearest samples (hole on the line)" : "line hit", -back, "mm"});
   Vector3d p4p = 0.5 * (p5 + p6);
+  LandmarkQuality q{c, "shoulder thickness along A2", thickness, "mm"};
+  if (w.options->gh == GhRule::HumerusAxis) {
+    // A3 runs through P4′ and A2 through P4, so in the coronal view the GH centre is where the
+    // humeral axis (fitted to the upper arm's sections) passes nearest P4; its depth stays the
+    // middle of the deltoid along A2 (the arm's fitted axis tilts a few degrees in depth, which
+    // over the 25 cm to the shoulder would move the centre by centimetres). The figure is the
+    // coronal distance from P4 to the humeral axis.
+    const Vector3d hp = w.humerus.point, hd = w.humerus.direction;
+    const Vector2d a(hp.x(), hp.z()), d = Vector2d(hd.x(), hd.z()).normalized();
+    const Vector2d p(p4.x(), p4.z());
+    if (std::hypot(hd.x(), hd.z()) > 0.5) {
+      const Vector2d foot = a + (p - a).dot(d) * d;
+      const double gap = (foot - p).norm();
+      p4p = Vector3d(foot.x(), p4p.y(), foot.y());
+      q = {c * clamp01(1.5 - gap / 40.0), "coronal distance from P4 to the humeral axis", gap,
+           "mm"};
+    }
+  }
   if (auto ov = w.overrideOf(LandmarkId::P4Prime)) p4p = *ov;
-  w.put(LandmarkId::P4Prime, p4p, {c, "shoulder thickness along A2", thickness, "mm"});
+  w.put(LandmarkId::P4Prime, p4p, q);
   return {};
 }
 
@@ -526,7 +544,8 @@ Status wristCentre(Work& w) {
   const Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);
   struct Section {
     double t, girth;  // girth: perimeter of the section's convex hull, mm
-    Vector3d centre;
+    Vector3d centre;  // the hull's centroid
+    Vector3d onAxis;  // where the forearm axis crosses the section
   };
   std::vector<Section> sections;
   // The forearm axis is followed from section to section (the forearm may bend at the wrist).
@@ -561,7 +580,7 @@ Status wristCentre(Work& w) {
     centroid /= 3.0 * area;
     area = 0.5 * std::abs(area);
     if (centroid.norm() > 40.0) continue;
-    sections.push_back({t, girth, c + centroid.x() * e1 + centroid.y() * e2});
+    sections.push_back({t, girth, c + centroid.x() * e1 + centroid.y() * e2, c});
   }
   Vector3d p8;
   double depthRatio = 0.0;
@@ -588,7 +607,10 @@ Status wristCentre(Work& w) {
     for (std::size_t k = bestK; k < sections.size(); ++k)
       beyond = std::max(beyond, sections[k].girth);
     depthRatio = beyond / std::max(bestG, 1.0) - 1.0;
-    p8 = sections[bestK].centre;
+    // The hull's centroid leans toward whatever the section also cuts (the thumb's base, a
+    // bulge of the wrist bones); the forearm axis fitted to the sections proximal of it does not.
+    p8 = w.options->wrist == WristRule::ForearmAxis ? sections[bestK].onAxis
+                                                    : sections[bestK].centre;
   }
   w.put(LandmarkId::P8, p8,
         {clamp01(depthRatio / 0.15), "section girth rise from the wrist to the hand", depthRatio,
@@ -727,15 +749,23 @@ Status elbowFold(Work& w) {
     p11 = Vector2d(p9.x() + s * (p10.x() - p9.x()), 0.0);
     angle = std::abs(std::atan2(p10.y() - p9.y(), p10.x() - p9.x()));
   }
+  LandmarkQuality q11{clamp01(std::abs(std::sin(angle)) / 0.5),
+                      "sine of the angle between L6 and A3", std::abs(std::sin(angle)), ""};
+  if (w.options->elbow == ElbowRule::AxesCrossing) {
+    // The hinge centre lies on both long axes: where the humerus and forearm axes (fitted to
+    // the sections) come closest, taken onto A3. The figure is the gap between the two axes.
+    const auto [crossing, gap] =
+        closestApproach(w.humerus.point, w.humerus.direction, w.forearm.point, w.forearm.direction);
+    p11 = Vector2d(inPlane(crossing).x(), 0.0);
+    q11 = {clamp01(1.5 - gap / 20.0), "gap between the humerus and forearm axes", gap, "mm"};
+  }
   Vector3d p11w = toW(p11);
   if (auto ov = w.overrideOf(LandmarkId::P11)) {
     p11w = *ov;
     p11 = inPlane(*ov);
   }
   if (!p11w.allFinite()) return fail(ErrorCode::LandmarkNotFound, "P11: L6 is parallel to A3");
-  const double sinA = std::abs(std::sin(angle));
-  w.put(LandmarkId::P11, p11w,
-        {clamp01(sinA / 0.5), "sine of the angle between L6 and A3", sinA, ""});
+  w.put(LandmarkId::P11, p11w, q11);
   diag.p9 = p9;
   diag.p10 = p10;
   diag.p11 = p11;

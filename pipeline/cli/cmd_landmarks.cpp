@@ -28,6 +28,9 @@ struct LandmarksCommandOptions {
   std::string p4 = "vertical";
   std::string l3 = "toward_shoulder";
   std::string axilla = "anterior";
+  std::string gh = std::string(ghRuleName(LandmarkOptions{}.gh));
+  std::string elbow = std::string(elbowRuleName(LandmarkOptions{}.elbow));
+  std::string wrist = std::string(wristRuleName(LandmarkOptions{}.wrist));
   std::string debug;
   CommonOptions common;
 };
@@ -49,6 +52,9 @@ int runLandmarks(const LandmarksCommandOptions& o) {
   options.p4 = *parseP4Reading(o.p4);
   options.l3 = *parseL3Sense(o.l3);
   options.axilla = *parseAxillaProjection(o.axilla);
+  options.gh = *parseGhRule(o.gh);
+  options.elbow = *parseElbowRule(o.elbow);
+  options.wrist = *parseWristRule(o.wrist);
   if (!o.frame.empty()) {
     const Result<io::GivenFrame> frame = io::readFrame(o.frame);
     if (!frame) return reportError(frame.error(), o.common);
@@ -192,6 +198,21 @@ void addLandmarksCommand(CLI::App& app, CommandRunner& runner) {
                   "Coronal projection for P2: anterior half (anterior fold) or full body")
       ->check(CLI::IsMember({"anterior", "full"}))
       ->default_str("anterior");
+  cmd->add_option("--gh", o->gh,
+                  "GH centre P4' on A2: deltoid_midpoint = middle of P5-P6 ([PM18]), "
+                  "humerus_axis = where the arm's fitted humeral axis meets A2 (docs/accuracy.md)")
+      ->check(CLI::IsMember({"deltoid_midpoint", "humerus_axis"}))
+      ->default_str(o->gh);
+  cmd->add_option("--elbow", o->elbow,
+                  "Elbow centre P11 on A3: fold_line = A3 x L6 through the fold corners "
+                  "([PM18]), axes_crossing = where the humerus and forearm axes meet")
+      ->check(CLI::IsMember({"fold_line", "axes_crossing"}))
+      ->default_str(o->elbow);
+  cmd->add_option("--wrist", o->wrist,
+                  "Wrist centre P8 in the narrowest forearm section: section_centroid = its "
+                  "centroid, forearm_axis = where the fitted forearm axis crosses it")
+      ->check(CLI::IsMember({"section_centroid", "forearm_axis"}))
+      ->default_str(o->wrist);
   cmd->add_option("--debug", o->debug, "Folder for the debug pictures (PNG)");
   addJsonFlag(*cmd, o->common);
   cmd->callback([o, &runner] { runner = [o] { return runLandmarks(*o); }; });

@@ -37,12 +37,36 @@ enum class AxillaProjection {
   Full,      // the whole torso and upper arm (the fold that hangs lowest sets P2)
 };
 
+// Where the GH centre P4′ is taken on the line A2 (docs/landmarks.md, docs/accuracy.md).
+enum class GhRule {
+  DeltoidMidpoint,  // [PM18]: the midpoint of P5–P6, where A2 pierces the deltoid
+  HumerusAxis,      // coronally the humeral axis's point nearest P4, in depth P5–P6's midpoint
+};
+
+// How the elbow centre P11 is placed on A3.
+enum class ElbowRule {
+  FoldLine,      // [PM18]: A3 ∩ L6, L6 through the fold corners P9 and P10
+  AxesCrossing,  // where the humerus and forearm axes come closest, taken onto A3
+};
+
+// Where the wrist centre P8 is taken in the narrowest forearm section.
+enum class WristRule {
+  SectionCentroid,  // the centroid of the section's convex hull
+  ForearmAxis,      // the point of the forearm axis (fitted to the forearm's sections) there
+};
+
 std::string_view p4ReadingName(P4Reading r);  // "midpoint" / "vertical"
 std::optional<P4Reading> parseP4Reading(std::string_view text);
 std::string_view l3SenseName(L3Sense s);  // "toward_shoulder" / "toward_neck"
 std::optional<L3Sense> parseL3Sense(std::string_view text);
 std::string_view axillaProjectionName(AxillaProjection p);  // "anterior" / "full"
 std::optional<AxillaProjection> parseAxillaProjection(std::string_view text);
+std::string_view ghRuleName(GhRule r);  // "deltoid_midpoint" / "humerus_axis"
+std::optional<GhRule> parseGhRule(std::string_view text);
+std::string_view elbowRuleName(ElbowRule r);  // "fold_line" / "axes_crossing"
+std::optional<ElbowRule> parseElbowRule(std::string_view text);
+std::string_view wristRuleName(WristRule r);  // "section_centroid" / "forearm_axis"
+std::optional<WristRule> parseWristRule(std::string_view text);
 std::string_view sideRequestName(SideRequest s);  // "auto" / "left" / "right"
 std::optional<SideRequest> parseSideRequest(std::string_view text);
 
@@ -52,6 +76,9 @@ struct LandmarkOptions {
   P4Reading p4 = P4Reading::Vertical;    // which reading of the P4 sentence (docs/accuracy.md)
   L3Sense l3 = L3Sense::TowardShoulder;  // sense of the 45° turn of L2
   AxillaProjection axilla = AxillaProjection::Anterior;  // what the coronal silhouette shows
+  GhRule gh = GhRule::DeltoidMidpoint;                   // where P4′ lies on A2
+  ElbowRule elbow = ElbowRule::FoldLine;                 // how P11 is placed on A3
+  WristRule wrist = WristRule::SectionCentroid;          // where P8 lies in its section
   double sampleSpacingMm = 4.0;    // working resolution of the surface sample, mm
   double silhouettePixelMm = 1.0;  // pixel size of the coronal projection, mm
   double scDepthMm = 20.0;         // SC joint centre behind the P1 skin point along A1, mm
