@@ -30,6 +30,9 @@ LandmarkResult sampleResult() {
   r.options.p4 = P4Reading::Midpoint;
   r.options.l3 = L3Sense::TowardNeck;
   r.options.ringFraction = 0.45;
+  r.options.gh = GhRule::HumerusAxis;
+  r.options.elbow = ElbowRule::AxesCrossing;
+  r.options.wrist = WristRule::ForearmAxis;
   r.parameterMeasures = ParameterMeasures{.backPlateMm = Eigen::Vector3d(11, -150, 1300),
                                           .ringFraction = 0.45,
                                           .upperArmHalfThicknessMm = 47.5,
@@ -59,6 +62,9 @@ TEST(LandmarksJson, RoundTrip) {
   EXPECT_EQ(r.options.p4, P4Reading::Midpoint);
   EXPECT_EQ(r.options.l3, L3Sense::TowardNeck);
   EXPECT_EQ(r.options.ringFraction, 0.45);
+  EXPECT_EQ(r.options.gh, GhRule::HumerusAxis);
+  EXPECT_EQ(r.options.elbow, ElbowRule::AxesCrossing);
+  EXPECT_EQ(r.options.wrist, WristRule::ForearmAxis);
   ASSERT_TRUE(r.parameterMeasures);
   EXPECT_EQ(r.parameterMeasures->backPlateMm, doc.result.parameterMeasures->backPlateMm);
   EXPECT_EQ(r.parameterMeasures->upperArmHalfThicknessMm, 47.5);
@@ -96,6 +102,14 @@ TEST(LandmarksJson, CorruptDocumentsNameTheField) {
   ASSERT_FALSE(noT);
   EXPECT_EQ(noT.error().code, ErrorCode::SchemaMismatch);
   EXPECT_NE(noT.error().message.find("upper_arm_half_thickness_mm"), std::string::npos);
+  const auto badRule = replaced("\"humerus_axis\"", "\"humerus\"");
+  ASSERT_FALSE(badRule);
+  EXPECT_EQ(badRule.error().code, ErrorCode::SchemaMismatch);
+  EXPECT_NE(badRule.error().message.find("gh_rule"), std::string::npos);
+  // Files written before the rules existed read as the paper's rules.
+  const auto older = replaced("\"gh_rule\": \"humerus_axis\",", "");
+  ASSERT_TRUE(older) << older.error().message;
+  EXPECT_EQ(older->result.options.gh, GhRule::DeltoidMidpoint);
 }
 
 TEST(OverridesJson, RoundTripAndErrors) {
