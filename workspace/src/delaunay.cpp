@@ -12,6 +12,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <utility>
 #include <variant>
@@ -80,6 +82,22 @@ Built<Dt> triangulate(const std::vector<std::pair<K::Point_3, int>>& pts, bool p
   return b;
 }
 
+// Squared circumradius of the tetrahedron p0..p3. A cell of a Delaunay triangulation is never
+// flat in exact arithmetic, but a sliver of a grid-sampled cloud can have a determinant that
+// rounds to zero in doubles (CGAL::squared_radius asserts on it in Debug, and returns inf or NaN
+// in Release). Its circumsphere is then unbounded: +inf, which no finite R keeps.
+double squaredCircumradius(const K::Point_3& p0, const K::Point_3& p1, const K::Point_3& p2,
+                           const K::Point_3& p3) {
+  const K::Vector_3 q = p1 - p0, r = p2 - p0, s = p3 - p0;
+  const double den = CGAL::determinant(q, r, s);
+  if (den == 0.0) return std::numeric_limits<double>::infinity();
+  const K::Vector_3 num = q.squared_length() * CGAL::cross_product(r, s) +
+                          r.squared_length() * CGAL::cross_product(s, q) +
+                          s.squared_length() * CGAL::cross_product(q, r);
+  const double r2 = num.squared_length() / (4.0 * den * den);
+  return std::isfinite(r2) ? r2 : std::numeric_limits<double>::infinity();
+}
+
 template <class Dt>
 CellComplex exportCells(Dt& dt, Eigen::Index vertexCount) {
   CellComplex c;
@@ -106,7 +124,7 @@ CellComplex exportCells(Dt& dt, Eigen::Index vertexCount) {
     const K::Point_3 &p0 = cell->vertex(0)->point(), &p1 = cell->vertex(1)->point(),
                      &p2 = cell->vertex(2)->point(), &p3 = cell->vertex(3)->point();
     // [PM18] §5: the circumsphere radius of each tetrahedron decides whether it is kept.
-    c.squaredRadius[i] = CGAL::squared_radius(p0, p1, p2, p3);
+    c.squaredRadius[i] = squaredCircumradius(p0, p1, p2, p3);
     c.volume[i] = std::abs(CGAL::volume(p0, p1, p2, p3));
   }
   return c;
