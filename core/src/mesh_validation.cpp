@@ -12,10 +12,12 @@ namespace exofit {
 
 namespace {
 
-// Disjoint sets with path halving and union by size.
+// Disjoint sets with path halving; the root with the smaller index wins a union. Without union
+// by size the parent array is the only storage (4 bytes per element: the corners of a
+// million-face mesh take 12 MB instead of 24 MB); path halving alone keeps finds short in practice.
 class DisjointSets {
  public:
-  explicit DisjointSets(size_t n) : parent_(n), size_(n, 1) {
+  explicit DisjointSets(size_t n) : parent_(n) {
     std::iota(parent_.begin(), parent_.end(), uint32_t{0});
   }
   uint32_t find(uint32_t x) {
@@ -26,26 +28,13 @@ class DisjointSets {
     a = find(a);
     b = find(b);
     if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
+    if (a < b) std::swap(a, b);
+    parent_[a] = b;
   }
 
  private:
   std::vector<uint32_t> parent_;
-  std::vector<uint32_t> size_;
 };
-
-// A directed half-edge of face `face`, from its corner `corner` to corner (corner+1)%3.
-struct HalfEdge {
-  uint64_t key;  // (min vertex << 32) | max vertex
-  uint32_t face;
-  uint8_t corner;
-};
-
-uint64_t edgeKey(uint32_t a, uint32_t b) {
-  return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-}
 
 bool faceInRange(const Faces& f, Eigen::Index i, Eigen::Index nv) {
   for (int k = 0; k < 3; ++k)
@@ -140,53 +129,70 @@ ValidationReport validateMesh(const Mesh& mesh) {
   }
   countDuplicates(mesh, valid, r);
 
-  std::vector<HalfEdge> halfEdges;
-  halfEdges.reserve(valid.size() * 3);
+  // Half-edges h = 3·face + corner (from corner to corner+1) bucketed by their smaller vertex
+  // (a counting sort: 4 bytes per half-edge, where sorting (key, face, corner) records took 16),
+  // then each bucket by the larger vertex: the same (min, max) order as a sort by edge key.
+  const auto from = [&](uint32_t h) { return static_cast<uint32_t>(mesh.faces(h / 3, h % 3)); };
+  const auto to = [&](uint32_t h) {
+    return static_cast<uint32_t>(mesh.faces(h / 3, (h % 3 + 1) % 3));
+  };
+  std::vector<uint32_t> start(static_cast<size_t>(nv) + 1, 0);
   std::vector<bool> referenced(static_cast<size_t>(nv), false);
   for (uint32_t f : valid)
-    for (uint8_t k = 0; k < 3; ++k) {
-      const auto a = static_cast<uint32_t>(mesh.faces(f, k));
-      const auto b = static_cast<uint32_t>(mesh.faces(f, (k + 1) % 3));
+    for (uint32_t k = 0; k < 3; ++k) {
+      const uint32_t a = from(3 * f + k), b = to(3 * f + k);
       referenced[a] = true;
-      if (a != b) halfEdges.push_back({edgeKey(a, b), f, k});
+      if (a != b) ++start[std::min(a, b) + 1];
     }
   r.unreferencedVertices = std::ranges::count(referenced, false);
-  std::ranges::sort(halfEdges, [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+  std::vector<bool>().swap(referenced);
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<uint32_t> halfEdges(start.back());
+  {
+    std::vector<uint32_t> cursor(start.begin(), start.end() - 1);
+    for (uint32_t f : valid)
+      for (uint32_t k = 0; k < 3; ++k) {
+        const uint32_t a = from(3 * f + k), b = to(3 * f + k);
+        if (a != b) halfEdges[cursor[std::min(a, b)]++] = 3 * f + k;
+      }
+  }
+  const auto larger = [&](uint32_t h) { return std::max(from(h), to(h)); };
 
   // Corners (3·face + k) around each vertex are joined across manifold edges; a vertex whose
   // corners fall into several groups is a pinch (non-manifold vertex).
   DisjointSets corners(static_cast<size_t>(nf) * 3);
   std::vector<std::pair<int, int>> boundary;
-  for (size_t i = 0; i < halfEdges.size();) {
-    size_t j = i;
-    while (j < halfEdges.size() && halfEdges[j].key == halfEdges[i].key) ++j;
-    const size_t n = j - i;
-    ++r.edgeCount;
-    if (n == 1) {
-      ++r.boundaryEdges;
-      const HalfEdge& h = halfEdges[i];
-      boundary.emplace_back(mesh.faces(h.face, h.corner), mesh.faces(h.face, (h.corner + 1) % 3));
-    } else if (n == 2) {
-      const HalfEdge& h0 = halfEdges[i];
-      const HalfEdge& h1 = halfEdges[i + 1];
-      const int from0 = mesh.faces(h0.face, h0.corner);
-      const int from1 = mesh.faces(h1.face, h1.corner);
-      if (from0 == from1) ++r.inconsistentEdges;
-      // Corner of vertex v in face f.
-      auto cornerOf = [&](uint32_t f, int v) {
-        for (int k = 0; k < 3; ++k)
-          if (mesh.faces(f, k) == v) return 3 * f + static_cast<uint32_t>(k);
-        return 3 * f;
-      };
-      const int u = static_cast<int>(h0.key >> 32), w = static_cast<int>(h0.key & 0xffffffffu);
-      corners.unite(cornerOf(h0.face, u), cornerOf(h1.face, u));
-      corners.unite(cornerOf(h0.face, w), cornerOf(h1.face, w));
-    } else {
-      ++r.nonManifoldEdges;
+  // Corner of vertex v in face f.
+  const auto cornerOf = [&](uint32_t f, uint32_t v) {
+    for (uint32_t k = 0; k < 3; ++k)
+      if (static_cast<uint32_t>(mesh.faces(f, k)) == v) return 3 * f + k;
+    return 3 * f;
+  };
+  for (size_t u = 0; u < static_cast<size_t>(nv); ++u) {
+    const auto first = halfEdges.begin() + start[u], last = halfEdges.begin() + start[u + 1];
+    std::sort(first, last, [&](uint32_t x, uint32_t y) { return larger(x) < larger(y); });
+    for (auto i = first; i != last;) {
+      const uint32_t w = larger(*i);
+      auto j = i;
+      while (j != last && larger(*j) == w) ++j;
+      ++r.edgeCount;
+      if (j - i == 1) {
+        ++r.boundaryEdges;
+        boundary.emplace_back(static_cast<int>(from(*i)), static_cast<int>(to(*i)));
+      } else if (j - i == 2) {
+        const uint32_t h0 = *i, h1 = *(i + 1);
+        if (from(h0) == from(h1)) ++r.inconsistentEdges;
+        corners.unite(cornerOf(h0 / 3, static_cast<uint32_t>(u)),
+                      cornerOf(h1 / 3, static_cast<uint32_t>(u)));
+        corners.unite(cornerOf(h0 / 3, w), cornerOf(h1 / 3, w));
+      } else {
+        ++r.nonManifoldEdges;
+      }
+      i = j;
     }
-    i = j;
   }
-  std::vector<HalfEdge>().swap(halfEdges);  // the largest array; not needed from here on
+  std::vector<uint32_t>().swap(halfEdges);  // the largest arrays; not needed from here on
+  std::vector<uint32_t>().swap(start);
 
   // Components through shared vertices: join every face to the first face of each vertex.
   DisjointSets faceSets(static_cast<size_t>(nf));

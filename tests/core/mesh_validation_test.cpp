@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+#include <set>
+
 #include "test_meshes.h"
 
 namespace exofit {
@@ -116,6 +120,45 @@ TEST(ValidateMesh, OutOfRangeAndNonFiniteAreFatal) {
   r = validateMesh(n);
   EXPECT_EQ(r.nonFiniteVertices, 1);
   EXPECT_EQ(fatalDefect(r)->code, ErrorCode::NonFiniteValue);
+}
+
+// The edge classification against a plain std::map reference, on random soups over few vertices
+// (so that edges are shared by 1, 2 or more faces, in both directions, with pinched fans).
+TEST(ValidateMesh, EdgeCountsMatchAMapReferenceOnRandomSoups) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int nv = 4 + static_cast<int>(rng() % 12);
+    const int nf = 1 + static_cast<int>(rng() % 40);
+    Mesh m;
+    m.vertices = Vertices::Random(nv, 3);
+    m.faces.resize(nf, 3);
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) m.faces(f, k) = static_cast<int>(rng() % static_cast<unsigned>(nv));
+    std::map<std::pair<int, int>, std::vector<int>> edges;  // (min, max) -> directions (from)
+    std::set<int> used;
+    for (int f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = m.faces(f, k), b = m.faces(f, (k + 1) % 3);
+        used.insert(a);
+        if (a != b) edges[{std::min(a, b), std::max(a, b)}].push_back(a);
+      }
+    Eigen::Index boundary = 0, nonManifold = 0, inconsistent = 0;
+    for (const auto& [key, from] : edges) {
+      if (from.size() == 1) ++boundary;
+      if (from.size() > 2) ++nonManifold;
+      if (from.size() == 2 && from[0] == from[1]) ++inconsistent;
+    }
+    const ValidationReport r = validateMesh(m);
+    ASSERT_EQ(r.edgeCount, static_cast<Eigen::Index>(edges.size())) << trial;
+    EXPECT_EQ(r.boundaryEdges, boundary) << trial;
+    EXPECT_EQ(r.nonManifoldEdges, nonManifold) << trial;
+    EXPECT_EQ(r.inconsistentEdges, inconsistent) << trial;
+    EXPECT_EQ(r.unreferencedVertices, nv - static_cast<Eigen::Index>(used.size())) << trial;
+    EXPECT_EQ(r.eulerCharacteristic,
+              static_cast<int>(static_cast<Eigen::Index>(used.size()) -
+                               static_cast<Eigen::Index>(edges.size()) + nf))
+        << trial;
+  }
 }
 
 TEST(ValidateMesh, ThreeVerticesAreTooFew) {
