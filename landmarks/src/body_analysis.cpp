@@ -744,7 +744,12 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
                             ratio));
   Result<BodyAnalysis> first =
       analyseAlong(scan, options, s, index, centroid, Eigen::Vector3d(eig.eigenvectors().col(0)));
-  // A clear answer along the first axis is kept (the common case costs one pass).
+  // Under a tube-like first guess (whole trunks: λ0/λ1 0.37–0.40) its answer stands, success or
+  // failure: a wrong vertical can show a limb that looks posed (a body with the arm down would
+  // then pass). Only a scan whose normals do not give the vertical clearly (a torso cropped
+  // short: 0.70 on samples/subject_c) is tried under other verticals.
+  constexpr double kTubeRatio = 0.55;
+  if (ratio < kTubeRatio) return withSample(std::move(first));
   if (first && first->postureScore >= 0.5 && first->confidence >= 0.3)
     return withSample(std::move(first));
   std::optional<Result<BodyAnalysis>> best;
