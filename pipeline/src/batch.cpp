@@ -12,12 +12,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "exofit/core/atomic_file.h"
 #include "exofit/io/file_hash.h"
 #include "exofit/pipeline/report_html.h"
 #include "exofit/pipeline/version.h"
+#include "file_text.h"
 
 extern char** environ;
 
@@ -202,10 +202,7 @@ std::string inputsDigest(const BatchSubject& s, const std::vector<std::string>& 
 }
 
 std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return detail::readFileText(path).value_or(std::string{});
 }
 
 struct Running {

@@ -4,9 +4,7 @@
 // whatever exists, so that a run that stopped early still explains itself.
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "design_stages.h"
 #include "exofit/core/angles.h"
@@ -16,6 +14,7 @@
 #include "exofit/io/params_json.h"
 #include "exofit/pipeline/report_html.h"
 #include "exofit/pipeline/version.h"
+#include "file_text.h"
 
 namespace exofit::pipeline::detail {
 
@@ -24,12 +23,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string readText(const fs::path& path) { return readFileText(path).value_or(std::string{}); }
 
 std::optional<json> readJson(const fs::path& path) {
   std::error_code ec;

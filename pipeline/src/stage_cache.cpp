@@ -3,12 +3,11 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "exofit/core/atomic_file.h"
 #include "exofit/io/file_hash.h"
+#include "file_text.h"
 
 namespace exofit::pipeline {
 
@@ -44,11 +43,9 @@ fs::path recordPath(const fs::path& outDir, std::string_view stage) {
 }
 
 std::optional<json> readRecord(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  json doc = json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  const std::optional<std::string> text = detail::readFileText(path);
+  if (!text) return std::nullopt;
+  json doc = json::parse(*text, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded() || !doc.is_object() || !doc.contains("key") || !doc.contains("outputs") ||
       !doc["key"].is_string() || !doc["outputs"].is_object())
     return std::nullopt;
