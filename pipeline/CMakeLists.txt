@@ -54,6 +54,13 @@ add_executable(exofit
   cli/cmd_params.cpp
   cli/cmd_ssm.cpp
   cli/kinematics_json.cpp)
+# Every command file includes CLI11 2.1, whose header alone costs ~8 s of CPU per translation
+# unit (its validator objects are compiled in each): one unity batch per 8 files compiles it 3
+# times instead of 23 (EXOFIT_UNITY_CLI=OFF for one file per unit while working on a command).
+option(EXOFIT_UNITY_CLI "Compile the exofit command files in unity batches" ON)
+if(EXOFIT_UNITY_CLI)
+  set_target_properties(exofit PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 target_link_libraries(exofit PRIVATE exofit::pipeline exofit::core exofit::io exofit::kinematics
                                      exofit::landmarks exofit::workspace exofit::cadgen
                                      exofit::mannequin exofit_pipeline_version

@@ -13,6 +13,7 @@
 #include "exofit/io/mesh_io.h"
 #include "exofit/landmarks/landmark_stage.h"
 #include "exofit/pipeline/version.h"
+#include "kinematics_json.h"
 
 namespace exofit::cli {
 
@@ -31,8 +32,6 @@ struct LandmarksCommandOptions {
   std::string debug;
   CommonOptions common;
 };
-
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 int runLandmarks(const LandmarksCommandOptions& o) {
   if (Status s = refuseToOverwriteInput(o.scan, o.out); !s) return reportError(s.error(), o.common);
@@ -93,13 +92,13 @@ int runLandmarks(const LandmarksCommandOptions& o) {
 
   nlohmann::json measures = nullptr;
   if (const auto& m = r.parameterMeasures)
-    measures = {{"back_plate_mm", vec(m->backPlateMm)},
+    measures = {{"back_plate_mm", vec3Json(m->backPlateMm)},
                 {"ring_fraction", m->ringFraction},
                 {"upper_arm_half_thickness_mm", m->upperArmHalfThicknessMm}};
   if (o.common.json) {
     nlohmann::json lms = nlohmann::json::object();
     for (const auto& [id, l] : r.landmarks)
-      lms[std::string(landmarkName(id))] = {{"position_mm", vec(l.positionMm)},
+      lms[std::string(landmarkName(id))] = {{"position_mm", vec3Json(l.positionMm)},
                                             {"confidence", l.confidence},
                                             {"source", std::string(landmarkSourceName(l.source))},
                                             {"measure", l.measure}};
@@ -114,10 +113,10 @@ int runLandmarks(const LandmarksCommandOptions& o) {
                {"overall_confidence", r.overallConfidence},
                {"landmarks", lms},
                {"joint_centres_mm",
-                {{"SC", vec(r.joints.scMm)},
-                 {"GH", vec(r.joints.ghMm)},
-                 {"elbow", vec(r.joints.elbowMm)},
-                 {"wrist", vec(r.joints.wristMm)}}},
+                {{"SC", vec3Json(r.joints.scMm)},
+                 {"GH", vec3Json(r.joints.ghMm)},
+                 {"elbow", vec3Json(r.joints.elbowMm)},
+                 {"wrist", vec3Json(r.joints.wristMm)}}},
                {"parameter_measures", measures},
                {"warnings", r.warnings}});
     return kExitOk;

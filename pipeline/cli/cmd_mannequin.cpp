@@ -32,7 +32,7 @@ struct MannequinCliOptions {
   CommonOptions common;
 };
 
-Result<mannequin::MannequinPose> parsePose(const std::string& text) {
+Result<mannequin::MannequinPose> parseMannequinPose(const std::string& text) {
   double v[3];
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &tail) != 3)
@@ -112,7 +112,7 @@ int runMannequin(const MannequinCliOptions& o) {
   auto keys = applyMeasurements(o, options.body);
   if (!keys) return reportError(keys.error(), o.common);
   options.fixedKeys = *keys;
-  auto pose = parsePose(o.pose);
+  auto pose = parseMannequinPose(o.pose);
   if (!pose) return reportError(pose.error(), o.common);
   options.pose = *pose;
   options.side = parseSide(o.side).value_or(Side::Right);

@@ -105,7 +105,7 @@ Status applySets(const std::vector<std::string>& sets, MakeHumanMacros& m) {
   return {};
 }
 
-Result<std::optional<ArmPose>> parsePose(const std::string& text) {
+Result<std::optional<ArmPose>> parseArmPose(const std::string& text) {
   if (text == "rest") return std::optional<ArmPose>{};
   std::vector<double> angles;
   std::size_t start = 0;
@@ -143,7 +143,7 @@ Result<MakeHumanSubjectOptions> subjectOptions(const SubjectOptions& o) {
     s.modifiers.push_back({kv->first, kv->second});
   }
   if (!o.pose.empty()) {
-    auto pose = parsePose(o.pose);
+    auto pose = parseArmPose(o.pose);
     if (!pose) return std::unexpected(pose.error());
     s.pose = *pose;
   }

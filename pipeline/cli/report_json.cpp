@@ -3,16 +3,16 @@
 
 #include <fmt/format.h>
 
-namespace exofit::cli {
+#include "kinematics_json.h"
 
-namespace {
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-}  // namespace
+namespace exofit::cli {
 
 nlohmann::json boundingBoxJson(const Vertices& points) {
   const Eigen::AlignedBox3d box = boundingBox(points);
   if (box.isEmpty()) return nullptr;
-  return {{"min", vec(box.min())}, {"max", vec(box.max())}, {"size", vec(box.sizes())}};
+  return {{"min", vec3Json(box.min())},
+          {"max", vec3Json(box.max())},
+          {"size", vec3Json(box.sizes())}};
 }
 
 nlohmann::json validationJson(const ValidationReport& r) {
