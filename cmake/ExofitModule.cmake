@@ -7,8 +7,12 @@ function(exofit_apply_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(EXOFIT_SANITIZE)
+    # GCC 12's flow analysis sees through ASan's instrumentation at -O1 and reports
+    # maybe-uninitialized on std::optional/std::vector members that are initialised (e.g.
+    # optional<ExactVertexWelder>::emplace). The Release build keeps the warning as an error.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
+                                             -fno-sanitize-recover=undefined
+                                             -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
@@ -46,6 +50,11 @@ function(exofit_test module)
   set(props "")
   if(ARG_LABELS)
     set(props PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  if("slow" IN_LIST ARG_LABELS)
+    # ctest -j starts the costliest tests first; a fresh clone has no CTestCostData.txt, so
+    # without this the minute-long tests can start last and leave one core idle at the end.
+    list(APPEND props COST 60)
   endif()
   gtest_discover_tests(${exe} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                        DISCOVERY_TIMEOUT 60 ${props})

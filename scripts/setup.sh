@@ -4,7 +4,8 @@
 # configures and builds. Idempotent; runs as root or through sudo.
 #
 #   scripts/setup.sh [--build-dir DIR] [--sanitize] [--werror] [--debug] [--no-build]
-# (--sanitize: Debug with ASan+UBSan; benchmarks and slow-labelled tests not built)
+# (--sanitize: Debug (assertions on) at -O1 -g1 with ASan+UBSan, the level ASan is made for:
+#  CGAL and Eigen at -O0 run the suite several times slower; benchmarks and slow tests not built)
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -14,11 +15,13 @@ build=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build-dir) build_dir="$2"; shift 2 ;;
-    --sanitize) cmake_args+=(-DEXOFIT_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DEXOFIT_BUILD_BENCH=OFF -DEXOFIT_BUILD_SLOW_TESTS=OFF); shift ;;
+    --sanitize) cmake_args+=(-DEXOFIT_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug -DEXOFIT_BUILD_BENCH=OFF
+                             -DEXOFIT_BUILD_SLOW_TESTS=OFF
+                             "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"); shift ;;
     --werror) cmake_args+=(-DEXOFIT_WERROR=ON); shift ;;
     --debug) cmake_args+=(-DCMAKE_BUILD_TYPE=Debug); shift ;;
     --no-build) build=0; shift ;;
-    -h|--help) sed -n '3,7p' "$0"; exit 0 ;;
+    -h|--help) sed -n '3,8p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -43,6 +43,7 @@ test -f '${report_artefacts}/design_subject_a/report.html' && node '${PROJECT_SO
 '${report_artefacts}/design_subject_a/report.html' '${report_artefacts}/design_subject_a.png'")
 set_tests_properties(ReportBrowser.SampleDesign PROPERTIES
   LABELS "browser;slow"
+  COST 60
   ENVIRONMENT "EXOFIT_NODE_MODULES=${EXOFIT_REPORT_NODE_MODULES}"
   TIMEOUT 900)
 
