@@ -8,12 +8,14 @@
 //   build/bench/cadgen_parts_bench [VOXEL_MM] [SCISSORS_VOXEL_MM]
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
 
 #include "exofit/cadgen/exoskeleton_parts.h"
+#include "exofit/cadgen/mesh_queries.h"
 #include "exofit/cadgen/part_gate.h"
 #include "synthetic_body.h"
 
@@ -39,7 +41,37 @@ double cpuSeconds() {
          1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-void printParts(const cadgen::PartSet& set) {
+// With EXOFIT_BENCH_DETAIL set: where the thinnest walls of a failed part lie, relative to
+// each joint axis (distance from the axis, axial coordinate), to find their cause.
+void printThinnest(const Mesh& mesh, const AxisSet* axes) {
+  const cadgen::ThicknessSamples t = cadgen::measureThickness(mesh);
+  std::vector<std::size_t> order(t.wallMm.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::partial_sort(order.begin(), order.begin() + std::min<std::size_t>(6, order.size()),
+                    order.end(), [&](auto a, auto b) { return t.wallMm[a] < t.wallMm[b]; });
+  for (std::size_t k = 0; k < std::min<std::size_t>(6, order.size()); ++k) {
+    const Eigen::Index f = Eigen::Index(order[k]);
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0)),
+                          b = mesh.vertices.row(mesh.faces(f, 1)),
+                          c = mesh.vertices.row(mesh.faces(f, 2));
+    const Eigen::Vector3d p = (a + b + c) / 3.0, n = (b - a).cross(c - a).normalized();
+    std::printf("      %.2f mm at (%.1f %.1f %.1f) n (%.2f %.2f %.2f)", t.wallMm[order[k]], p.x(),
+                p.y(), p.z(), n.x(), n.y(), n.z());
+    if (axes) {
+      int i = 1;
+      for (const Axis* ax : {&axes->a1, &axes->a2, &axes->a4, &axes->a5}) {
+        const Eigen::Vector3d d = ax->direction.normalized(), v = p - ax->pointMm;
+        const double z = v.dot(d);
+        std::printf(" A%d[r %.1f z %.1f n·a %.2f]", i == 3 ? 4 : (i == 4 ? 5 : i),
+                    (v - z * d).norm(), z, n.dot(d));
+        ++i;
+      }
+    }
+    std::printf("\n");
+  }
+}
+
+void printParts(const cadgen::PartSet& set, const AxisSet* axes = nullptr) {
   for (const cadgen::GeneratedPart& p : set.parts) {
     const PartRecord& r = p.record;
     const GateCheck* f = r.gate.firstFailure();
@@ -51,6 +83,10 @@ void printParts(const cadgen::PartSet& set) {
                   r.fit->p95Mm, 100.0 * r.fit->fractionWithinTolerance);
     if (f) std::printf("\n      first failure: %s", f->detail.c_str());
     std::printf("\n");
+    if (f && std::getenv("EXOFIT_BENCH_DETAIL")) {
+      for (const std::string& note : r.notes) std::printf("      note: %s\n", note.c_str());
+      printThinnest(p.mesh, axes);
+    }
   }
 }
 
@@ -86,7 +122,9 @@ int main(int argc, char** argv) {
       "serial part set: skin %.2f s, parts %.2f s, total %.2f s wall, %.2f s CPU; "
       "peak RSS %.0f MB\n",
       seconds(t0, t1), seconds(t1, t2), seconds(t0, t2), cpu1 - cpu0, peakRssMb());
-  printParts(*set);
+  printParts(*set, &subject.layout.axes);
+
+  if (std::getenv("EXOFIT_BENCH_SERIAL_ONLY")) return 0;
 
   cadgen::ScissorsDesign prototype;  // [C19]: α 35°, β 8°, n 2, inner radius 60 mm
   const auto t3 = Clock::now();

@@ -121,18 +121,52 @@ struct Context {
   double g, w;
 };
 
+// The back plate's outline at a footprint (mm, < 0 on the plate): a rounded rectangle in the
+// lateral–superior plane around where A1 leaves the back, on the back only.
+DistanceFunction backPlateRegion(const Context& c, const Vec& b0) {
+  const DeviceDimensions& d = c.o.dimensions;
+  const Vec L = c.body.lateral, S = c.body.superior, A = c.body.anterior;
+  const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm,
+               rc = d.backPlateCornerMm;
+  return [=](const Vec& q) {
+    const Vec v = q - b0;
+    return std::max(roundedRect(v.dot(L), v.dot(S), hx, hy, rc), v.dot(A) - 60.0);
+  };
+}
+
+// The floor of a link: the skin at g, raised over the back plate to clear its outer surface by
+// the running gap, with a smooth step of slope ≤ 0.8 off the plate's outline.
+LayerFloor linkFloor(const Context& c, DistanceFunction plate) {
+  const double g = c.g;
+  const double lift = c.w + 0.3 * c.o.voxelMm + c.o.runningGapMm;
+  const double margin = 1.0, length = 1.5 * lift / 0.8;
+  return [=](const Vec& q) {
+    const double t = (plate(q) - margin) / length;
+    return std::pair<double, double>{g + lift * (1.0 - smooth01(t)),
+                                     lift * smooth01Slope(t) / length};
+  };
+}
+
+// Half-width of a link's strip: wider than the bosses, so that a proximal boss's underside (at
+// mid-layer) lies within the strip even where its axis leaves the skin obliquely.
+double stripHalfWidth(const JointStack& j, const CadgenOptions& o) {
+  return j.bossRadiusMm + o.thicknessMm + 0.3 * o.voxelMm + 1.0;
+}
+
+// Arc the distal part's strip keeps at its joint's height before it may descend: beyond the
+// proximal boss, its fillet and the running gap.
+double holdOver(const JointStack& j, const CadgenOptions& o) {
+  return j.bossRadiusMm + 2.0 + o.runningGapMm + 2.0;
+}
+
 Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
   PartModel part{.name = "back_plate", .role = "back_plate"};
   const DeviceDimensions& d = c.o.dimensions;
   const Vec b0 = j1.station.pointMm, L = c.body.lateral, S = c.body.superior, A = c.body.anterior;
-  const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm,
-               rc = d.backPlateCornerMm;
+  const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm;
   const double g = c.g;
-  part.layers.push_back([=](const Vec& q) {
-    const Vec v = q - b0;
-    const double rect = roundedRect(v.dot(L), v.dot(S), hx, hy, rc);
-    return LayerSample{std::max(rect, v.dot(A) - 60.0), g};
-  });
+  const DistanceFunction region = backPlateRegion(c, b0);
+  part.layers.push_back([=](const Vec& q) { return LayerSample{region(q), g}; });
   addProximalBoss(part, j1, c.o);
   for (double s : {-1.0, 1.0}) {
     const Vec at = b0 + s * (hx - 14.0) * L;
@@ -152,10 +186,16 @@ Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
 }
 
 PartModel linkBetween(const Context& c, std::string name, const JointStack& from,
-                      const JointStack& to, std::vector<Vec> path) {
+                      const JointStack& to, std::vector<Vec> path, const LayerFloor& floor) {
   PartModel part{.name = name, .role = name};
   const double layer = from.distalLayerMm;
-  part.layers.push_back(pathLayer(path, from.bossRadiusMm, layer, to.proximalLayerMm));
+  part.layers.push_back(pathLayer(path,
+                                  std::max(stripHalfWidth(from, c.o), stripHalfWidth(to, c.o)),
+                                  {.startMm = layer,
+                                   .endMm = to.proximalLayerMm,
+                                   .baseMm = c.g,
+                                   .holdStartMm = holdOver(from, c.o)},
+                                  floor));
   addDistalBoss(part, from, c.o);
   addProximalBoss(part, to, c.o);
   std::vector<Vec> ext = path;
@@ -188,10 +228,14 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   for (const Result<Station>* s : {&s1, &s2, &s4, &s5})
     if (!*s) return std::unexpected(s->error());
 
+  // Every link follows the skin at g between its joints (raised only where it passes over the
+  // back plate); the proximal part's boss of each joint stands on that floor and the distal
+  // part climbs over it.
+  const LayerFloor floor = linkFloor(c, backPlateRegion(c, s1->pointMm));
   const JointStack j1 = planJoint(c.skin, "J1", *s1, c.g, c.o);
-  const JointStack j2 = planJoint(c.skin, "J2", *s2, j1.distalLayerMm, c.o);
-  const JointStack j4 = planJoint(c.skin, "J4", *s4, j2.distalLayerMm, c.o);
-  const JointStack j5 = planJoint(c.skin, "J5", *s5, c.g, c.o);
+  const JointStack j2 = planJoint(c.skin, "J2", *s2, floor(s2->pointMm).first, c.o);
+  const JointStack j4 = planJoint(c.skin, "J4", *s4, floor(s4->pointMm).first, c.o);
+  const JointStack j5 = planJoint(c.skin, "J5", *s5, floor(s5->pointMm).first, c.o);
 
   std::vector<PartModel> parts;
   Result<PartModel> plate = backPlate(c, j1);
@@ -200,10 +244,10 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
 
   const Vec mid12 = 0.5 * (s1->pointMm + s2->pointMm);
   parts.push_back(linkBetween(c, "clavicle_link", j1, j2,
-                              straightSkinPath(c.skin, s1->pointMm, s2->pointMm, -A)));
+                              straightSkinPath(c.skin, s1->pointMm, s2->pointMm, -A), floor));
   (void)mid12;
-  parts.push_back(
-      linkBetween(c, "shoulder_link", j2, j4, skinPath(c.skin, s2->pointMm, s4->pointMm, gh)));
+  parts.push_back(linkBetween(c, "shoulder_link", j2, j4,
+                              skinPath(c.skin, s2->pointMm, s4->pointMm, gh), floor));
 
   // The A3 ring at b1 from the GH centre.
   const double b1 = l.ringPositionMm > 0.0 ? l.ringPositionMm : 0.5 * (elbow - gh).norm();
@@ -244,7 +288,13 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     const double endLayer = std::max(c.g, outerRingOuterRadiusMm(ring) - c.w - radiusThere);
     PartModel part{.name = "upper_arm_link", .role = "upper_arm_link"};
     part.layers.push_back(pathLayer(straightSkinPath(c.skin, s4->pointMm, *end, side4),
-                                    j4.bossRadiusMm, j4.distalLayerMm, endLayer));
+                                    stripHalfWidth(j4, c.o),
+                                    {.startMm = j4.distalLayerMm,
+                                     .endMm = endLayer,
+                                     .baseMm = c.g,
+                                     .holdStartMm = holdOver(j4, c.o),
+                                     .holdEndMm = 4.0},
+                                    floor));
     addDistalBoss(part, j4, c.o);
     part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
     part.boundsMm = boxAround({s4->pointMm, *end, s4->pointMm + j4.distalTo * s4->outward},
@@ -267,8 +317,10 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     const double startLayer =
         std::max(c.g, ring.innerRadiusMm + 0.5 - (*start - ringBottom).norm());
     PartModel part{.name = "inner_ring", .role = "sliding_ring_inner_cuff"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5),
-                                    j5.bossRadiusMm, startLayer, j5.proximalLayerMm));
+    part.layers.push_back(pathLayer(
+        straightSkinPath(c.skin, *start, s5->pointMm, side5), stripHalfWidth(j5, c.o),
+        {.startMm = startLayer, .endMm = j5.proximalLayerMm, .baseMm = c.g, .holdStartMm = 4.0},
+        floor));
     part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerA));
     addProximalBoss(part, j5, c.o);
     part.boundsMm = boxAround({*start, s5->pointMm, s5->pointMm + j5.proximalTo * s5->outward},
@@ -304,7 +356,12 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
       return fail(ErrorCode::LandmarkNotFound, "no skin under the forearm link at the cuff");
     PartModel part{.name = "forearm_link", .role = "forearm_link_and_cuff"};
     part.layers.push_back(pathLayer(straightSkinPath(c.skin, s5->pointMm, *end, sideF),
-                                    j5.bossRadiusMm, j5.distalLayerMm, c.g));
+                                    stripHalfWidth(j5, c.o),
+                                    {.startMm = j5.distalLayerMm,
+                                     .endMm = c.g,
+                                     .baseMm = c.g,
+                                     .holdStartMm = holdOver(j5, c.o)},
+                                    floor));
     part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g));
     addDistalBoss(part, j5, c.o);
     addBandSlots(part, c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, d);

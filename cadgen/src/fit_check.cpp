@@ -37,7 +37,8 @@ std::vector<FaceGap> classify(const Mesh& part, const SkinSurface& skin, const G
     g.target = target(centroid);
     const double len = toward.norm();
     const bool facing = len > 1e-9 && n.normalized().dot(toward / len) >= o.facingCos;
-    g.inner = facing && g.gap < g.target + 0.5 * thickness;
+    // A NaN target: the face belongs to no skin-fitted surface (a boss, a ring bore, a cut).
+    g.inner = facing && std::isfinite(g.target) && g.gap < g.target + 0.5 * thickness;
   });
   return out;
 }

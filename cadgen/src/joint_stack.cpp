@@ -31,13 +31,34 @@ Result<Station> stationOnAxis(const SkinSurface& skin, const Axis& axis, const V
   return Station{origin - *hit * dir, dir};
 }
 
-double axialAtDistance(const SkinSurface& skin, const Station& s, double distanceMm) {
-  double lo = 0.0, hi = std::max(4.0, 3.0 * distanceMm + 10.0);
-  for (int i = 0; i < 48; ++i) {
+double axialAtDistance(const SkinSurface& skin, const Station& s, const Vec& offsetMm,
+                       double distanceMm, double reachMm) {
+  const Vec base = s.pointMm + offsetMm;
+  double lo = -reachMm, hi = std::max(4.0, 3.0 * distanceMm + 10.0) + reachMm;
+  if (skin.signedDistanceMm(base + lo * s.outward) >= distanceMm) return lo;
+  for (int i = 0; i < 40; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (skin.signedDistanceMm(s.pointMm + mid * s.outward) < distanceMm ? lo : hi) = mid;
+    (skin.signedDistanceMm(base + mid * s.outward) < distanceMm ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+AxialSpan axialSpanOfLevel(const SkinSurface& skin, const Station& s, double radiusMm,
+                           double distanceMm) {
+  const Vec u = s.outward.unitOrthogonal(), v = s.outward.cross(u);
+  AxialSpan span{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  const double reach = 2.0 * radiusMm + 20.0;
+  for (double rho : {0.0, 0.5 * radiusMm, radiusMm}) {
+    const int n = rho == 0.0 ? 1 : 16;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / n;
+      const double z =
+          axialAtDistance(skin, s, rho * (std::cos(a) * u + std::sin(a) * v), distanceMm, reach);
+      span.lowest = std::min(span.lowest, z);
+      span.highest = std::max(span.highest, z);
+    }
+  }
+  return span;
 }
 
 JointStack planJoint(const SkinSurface& skin, const std::string& joint, const Station& station,
@@ -46,40 +67,63 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
   j.joint = joint;
   j.station = station;
   j.pin = o.bearing == "pin";
-  double seatDepth = 0.0;
-  // The boss wall around the bore is the part's wall plus the meshing allowance of the shells
-  // (offset_shell.h), so that the meshed wall still measures ≥ w.
+  // The boss wall around a bore, and every floor, is the part's wall plus the meshing allowance
+  // of the shells (offset_shell.h), so that the meshed wall still measures ≥ w.
   const double wall = o.thicknessMm + 0.3 * o.voxelMm;
+  // Cut edges are rounded by half the modelled wall (part_model.cpp); the round at a bore's rim
+  // eats into the wall around it, so the boss is that much wider (the back plate's J1 boss
+  // measured 2.97 mm without it).
+  const double round = 0.5 * wall;
+  double holeRadius = 0.0, holeDepth = 0.0, seatRadius = 0.0, seatDepth = 0.0;
   if (j.pin) {
     j.pinDiameterMm = o.pinDiameterMm;
-    j.bossRadiusMm = 0.5 * o.pinDiameterMm + wall;
+    j.bossRadiusMm = 0.5 * o.pinDiameterMm + wall + round;
+    holeRadius = 0.5 * (o.pinDiameterMm - o.bores.pinPressFitMm);
+    holeDepth = std::max(6.0, 1.5 * o.pinDiameterMm);
   } else {
     j.bearing = *findBearing(o.bearing);
     j.pinDiameterMm = j.bearing.boreMm;
-    j.bossRadiusMm = 0.5 * j.bearing.outerDiameterMm + wall;
+    j.bossRadiusMm = 0.5 * j.bearing.outerDiameterMm + wall + round;
+    holeRadius = 0.5 * clearanceHoleDiameterMm(j.bearing, o.bores);
+    holeDepth = 2.0;  // below the bearing: room for the pin's end
+    seatRadius = 0.5 * seatDiameterMm(j.bearing, o.bores);
     seatDepth = j.bearing.widthMm;
   }
-  const double w = o.thicknessMm;
+  const double R = j.bossRadiusMm;
   j.proximalLayerMm = proximalLayerMm;
-  j.proximalFrom = axialAtDistance(skin, station, proximalLayerMm + 0.5 * w);
-  j.throughFrom = axialAtDistance(skin, station, std::max(0.0, proximalLayerMm - 1.0)) - 0.5;
-  // The boss holds the bearing over its width above a 1 mm floor, and stands at least as high
-  // as the layer's outer surface.
-  j.proximalTo = std::max(axialAtDistance(skin, station, proximalLayerMm + w + 0.5),
-                          j.proximalFrom + seatDepth + 1.0 + 0.5 * w);
+  // The proximal boss stands on the layer's inner surface (its underside is that surface, so
+  // it never reaches into the clearance) and its bores are blind: a hole through the layer
+  // would leave it obliquely wherever the axis is not normal to the skin, with a knife edge on
+  // the acute side. Each floor keeps a full wall above the inner surface under it.
+  j.proximalFrom = axialSpanOfLevel(skin, station, R, proximalLayerMm).lowest - 1.0;
+  const double holeFloor =
+      std::max(axialSpanOfLevel(skin, station, holeRadius, proximalLayerMm).highest + wall,
+               j.pin ? -std::numeric_limits<double>::infinity()
+                     : axialSpanOfLevel(skin, station, seatRadius, proximalLayerMm).highest + wall -
+                           holeDepth);
+  j.throughFrom = holeFloor;
+  // The top face stands above the layer's outer surface around the bore's rounded rim, so the
+  // bore opens through a face normal to the axis.
+  const double mouth = std::min(R, std::max(seatRadius, holeRadius) + round + 1.0);
+  const double outerTop =
+      axialSpanOfLevel(skin, station, mouth, proximalLayerMm + wall).highest + 0.5;
+  j.proximalTo = std::max(outerTop, holeFloor + holeDepth + seatDepth);
   // The distal layer clears the whole top face of the proximal boss by the running gap.
   const Vec u = station.outward.unitOrthogonal(), v = station.outward.cross(u);
   const Vec top = station.pointMm + j.proximalTo * station.outward;
   double highest = skin.signedDistanceMm(top);
-  for (int k = 0; k < 16; ++k) {
-    const double a = 2.0 * std::numbers::pi * k / 16.0;
-    highest = std::max(
-        highest, skin.signedDistanceMm(top + j.bossRadiusMm * (std::cos(a) * u + std::sin(a) * v)));
-  }
+  for (double rho : {0.5 * R, R})
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 16.0;
+      highest =
+          std::max(highest, skin.signedDistanceMm(top + rho * (std::cos(a) * u + std::sin(a) * v)));
+    }
   j.distalLayerMm = highest + o.runningGapMm;
   j.distalFrom = j.proximalTo + o.runningGapMm;
-  j.distalTo =
-      std::max(axialAtDistance(skin, station, j.distalLayerMm + w + 0.5), j.distalFrom + w + 1.0);
+  // The distal boss's top face stands above its layer's outer surface, so the pin hole opens
+  // through faces normal to the axis at both ends.
+  j.distalTo = std::max(axialSpanOfLevel(skin, station, R, j.distalLayerMm + wall).highest + 0.5,
+                        j.distalFrom + wall + 1.0);
   return j;
 }
 
@@ -99,8 +143,29 @@ Axis axisOf(const Station& s) {
 
 }  // namespace
 
+namespace {
+
+std::string stackNote(const JointStack& j, const char* which) {
+  const Vec& p = j.station.pointMm;
+  return fmt::format(
+      "{} {} boss: axis leaves the skin at ({:.1f}, {:.1f}, {:.1f}) mm; proximal layer {:.1f} "
+      "mm, boss {:.1f}–{:.1f} mm along the axis; distal layer {:.1f} mm, boss {:.1f}–{:.1f} mm",
+      j.joint, which, p.x(), p.y(), p.z(), j.proximalLayerMm, j.proximalFrom, j.proximalTo,
+      j.distalLayerMm, j.distalFrom, j.distalTo);
+}
+
+}  // namespace
+
 void addProximalBoss(PartModel& part, const JointStack& j, const CadgenOptions& o) {
-  part.solids.push_back(cylinderAlong(j.station, j.bossRadiusMm, j.proximalFrom, j.proximalTo));
+  part.notes.push_back(stackNote(j, "proximal"));
+  const Vec p = j.station.pointMm, dir = j.station.outward;
+  // The boss's underside is the middle of its layer: buried in the layer's wall, it never
+  // meets the layer's inner surface at the acute angle an oblique axis would give.
+  const double radius = j.bossRadiusMm, from = j.proximalFrom, to = j.proximalTo,
+               floor = j.proximalLayerMm + 0.5 * (o.thicknessMm + 0.3 * o.voxelMm);
+  part.skinSolids.push_back([=](const Vec& x, double d) {
+    return intersect(cappedCylinderDistance(x, p, dir, radius, from, to), floor - d);
+  });
   const double top = j.proximalTo + 1.0;
   if (j.pin) {
     const double d = j.pinDiameterMm - o.bores.pinPressFitMm;
@@ -119,6 +184,7 @@ void addProximalBoss(PartModel& part, const JointStack& j, const CadgenOptions& 
 }
 
 void addDistalBoss(PartModel& part, const JointStack& j, const CadgenOptions& o) {
+  part.notes.push_back(stackNote(j, "distal"));
   part.solids.push_back(cylinderAlong(j.station, j.bossRadiusMm, j.distalFrom, j.distalTo));
   const double d =
       j.pin ? j.pinDiameterMm + o.bores.clearanceMm : pinHoleDiameterMm(j.bearing, o.bores);
@@ -148,14 +214,33 @@ std::vector<Vec> skinPath(const SkinSurface& skin, const Vec& a, const Vec& b, c
   return path;
 }
 
-LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, double innerStartMm,
-                        double innerEndMm) {
+double smooth01(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+double smooth01Slope(double t) { return t <= 0.0 || t >= 1.0 ? 0.0 : 6.0 * t * (1.0 - t); }
+
+LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
+                        LayerFloor floor) {
   std::vector<double> along(path.size(), 0.0);
   for (std::size_t i = 1; i < path.size(); ++i)
     along[i] = along[i - 1] + (path[i] - path[i - 1]).norm();
   const double total = std::max(along.back(), 1e-9);
-  return [path = std::move(path), along = std::move(along), halfWidthMm, innerStartMm, innerEndMm,
-          total](const Vec& q) {
+  // Ramp lengths for the slope limit (a smoothstep's steepest slope is 1.5 × rise / length),
+  // shortened together when the link is too short for both; the wall stays w on steeper ramps
+  // (slopedShellValue), they are only less smooth.
+  const double riseStart = std::max(0.0, profile.startMm - profile.baseMm);
+  const double riseEnd = std::max(0.0, profile.endMm - profile.baseMm);
+  double lengthStart = 1.5 * riseStart / profile.maxSlope;
+  double lengthEnd = 1.5 * riseEnd / profile.maxSlope;
+  const double room = total - profile.holdStartMm - profile.holdEndMm;
+  if (lengthStart + lengthEnd > room && lengthStart + lengthEnd > 0.0) {
+    const double k = std::max(room, 0.25 * (lengthStart + lengthEnd)) / (lengthStart + lengthEnd);
+    lengthStart *= k;
+    lengthEnd *= k;
+  }
+  return [path = std::move(path), along = std::move(along), halfWidthMm, profile, floor, total,
+          riseStart, riseEnd, lengthStart, lengthEnd](const Vec& q) {
     double best = std::numeric_limits<double>::infinity(), at = 0.0;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const Vec e = path[i + 1] - path[i];
@@ -164,8 +249,26 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, double innerS
       const double d = (q - path[i] - t * e).norm();
       if (d < best) best = d, at = along[i] + t * (along[i + 1] - along[i]);
     }
-    const double s = at / total;
-    return LayerSample{best - halfWidthMm, innerStartMm + s * (innerEndMm - innerStartMm)};
+    LayerSample out{best - halfWidthMm, profile.baseMm, 0.0};
+    if (floor) {
+      const auto [inner, slope] = floor(q);
+      out.innerMm = inner, out.slope = slope;
+    }
+    if (riseStart > 0.0) {
+      const double t = lengthStart > 0.0 ? (at - profile.holdStartMm) / lengthStart : 1.0;
+      const double inner = profile.startMm - riseStart * smooth01(t);
+      if (inner > out.innerMm)
+        out.innerMm = inner,
+        out.slope = lengthStart > 0.0 ? riseStart * smooth01Slope(t) / lengthStart : 0.0;
+    }
+    if (riseEnd > 0.0) {
+      const double t = lengthEnd > 0.0 ? (total - at - profile.holdEndMm) / lengthEnd : 1.0;
+      const double inner = profile.endMm - riseEnd * smooth01(t);
+      if (inner > out.innerMm)
+        out.innerMm = inner,
+        out.slope = lengthEnd > 0.0 ? riseEnd * smooth01Slope(t) / lengthEnd : 0.0;
+    }
+    return out;
   };
 }
 

@@ -5,6 +5,7 @@
 // two parts' layers are planned around. Also the skin paths links follow.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,19 @@ struct Station {
 Result<Station> stationOnAxis(const SkinSurface& skin, const Axis& axis, const Vec& hint,
                               const std::string& name);
 
-// Axial coordinate τ ≥ 0 from the station where the skin distance along the axis reaches δ.
-double axialAtDistance(const SkinSurface& skin, const Station& s, double distanceMm);
+// Axial coordinate τ from the station, on the line parallel to the axis through
+// station + `offsetMm` (⟂ the axis), where the skin distance reaches δ (searched over
+// [−reach, 3δ + 10 + reach] mm).
+double axialAtDistance(const SkinSurface& skin, const Station& s, const Vec& offsetMm,
+                       double distanceMm, double reachMm);
+
+// Lowest and highest axial coordinates at which the surface {skin distance = δ} crosses the
+// lines parallel to the axis within `radiusMm` of it (sampled on the axis and two circles).
+struct AxialSpan {
+  double lowest, highest;
+};
+AxialSpan axialSpanOfLevel(const SkinSurface& skin, const Station& s, double radiusMm,
+                           double distanceMm);
 
 // The two bosses of a joint along its axis.
 struct JointStack {
@@ -60,15 +72,32 @@ void addDistalBoss(PartModel& part, const JointStack& j, const CadgenOptions& o)
 std::vector<Vec> skinPath(const SkinSurface& skin, const Vec& a, const Vec& b, const Vec& centre,
                           int samples = 24);
 
-// A strip along `path` of half-width `halfWidthMm` whose inner surface ramps linearly (by arc
-// length) from `innerStartMm` to `innerEndMm`.
-LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, double innerStartMm,
-                        double innerEndMm);
+// How a link's inner surface runs along its path (skin distances, mm): at `startMm` over the
+// first `holdStartMm` of arc (over the joint it leaves), at the floor (`baseMm`, or the floor
+// function) in between, at `endMm` over the last `holdEndMm`; joined by smoothstep ramps whose
+// slope stays ≤ maxSlope where the link is long enough.
+struct LinkProfile {
+  double startMm = 0.0, endMm = 0.0, baseMm = 0.0;
+  double holdStartMm = 0.0, holdEndMm = 0.0;
+  double maxSlope = 0.8;
+};
+// The floor a link keeps at a footprint (inner surface, its slope): the clearance g, raised
+// where the link passes over another part.
+using LayerFloor = std::function<std::pair<double, double>(const Vec& footprintMm)>;
+
+// A strip along `path` of half-width `halfWidthMm` whose inner surface follows `profile`: the
+// skin at the floor between the joints, climbing only where a joint stack needs it.
+LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
+                        LayerFloor floor = {});
 
 // Signed distance to the wedge of half-angle `halfAngleRad` about `axisDir` through `axisPoint`,
 // centred on the direction `centreDir` (⟂ axisDir).
 double wedgeDistance(const Vec& p, const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
                      double halfAngleRad);
+
+// Smoothstep 3t² − 2t³ of t clamped to [0, 1], and its derivative.
+double smooth01(double t);
+double smooth01Slope(double t);
 
 // Bounding box of points, grown by `marginMm`.
 Eigen::AlignedBox3d boxAround(const std::vector<Vec>& points, double marginMm);

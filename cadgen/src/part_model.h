@@ -20,6 +20,7 @@ using Vec = Eigen::Vector3d;
 struct LayerSample {
   double region = 1.0;
   double innerMm = 0.0;
+  double slope = 0.0;  // |d innerMm / d arc length along the skin| (ramps between layers)
 };
 using LayerFunction = std::function<LayerSample(const Vec& footprintMm)>;
 
@@ -28,7 +29,10 @@ struct PartModel {
   std::string role = {};
   std::vector<LayerFunction> layers = {};
   std::vector<DistanceFunction> solids = {};  // united with a fillet
-  std::vector<DistanceFunction> cuts = {};    // subtracted last
+  // Solids that also depend on the point's skin distance (bosses whose underside follows the
+  // layer's inner surface), united with the same fillet.
+  std::vector<std::function<double(const Vec& pointMm, double skinDistanceMm)>> skinSolids = {};
+  std::vector<DistanceFunction> cuts = {};  // subtracted last
   std::vector<BoreRecord> bores = {};
   std::vector<std::string> notes = {};
   Eigen::AlignedBox3d boundsMm = {};

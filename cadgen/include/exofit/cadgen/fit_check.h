@@ -18,7 +18,8 @@ struct FitOptions {
 };
 
 // The intended gap at a point on the inner surface (constant g for shells; a ramp on links
-// that climb from one layer to the next), mm.
+// that climb from one layer to the next), mm; NaN where the surface is not skin-fitted (a
+// boss, a ring's bore, the wall of a cut), which the fit check then leaves out.
 using GapTarget = std::function<double(const Eigen::Vector3d& pointMm)>;
 
 // Fit statistics of `part` against `skin`: area-weighted mean, p5, p95, min, max of the gap

@@ -36,6 +36,18 @@ inline double shellValue(double d, double region, double innerMm, double thickne
   return intersectRound(layerDistance(d, innerMm, thicknessMm), region, borderRadius);
 }
 
+// The same for a layer whose inner surface climbs with `slope` (mm of skin distance per mm
+// along the skin): its skin-distance span is thickness·√(1 + slope²), so the wall measured
+// normal to the climbing faces is still `thicknessMm`, and the value is divided by the same
+// factor so it stays a distance bound (exact for a planar ramp).
+inline double slopedShellValue(double d, double region, double innerMm, double slope,
+                               double thicknessMm, double borderRadius) {
+  const double stretch = std::sqrt(1.0 + slope * slope);
+  const double layer =
+      std::abs(d - innerMm - 0.5 * thicknessMm * stretch) / stretch - 0.5 * thicknessMm;
+  return intersectRound(layer, region, borderRadius);
+}
+
 // The offset shell of `skin` over `region` (a signed distance, < 0 inside; an empty function
 // means the whole skin), which lies inside `regionBoundsMm`. The region is evaluated at each
 // point's footprint on the skin (SkinDistanceField::footprintMm), so it acts as an outline
