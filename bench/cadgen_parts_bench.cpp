@@ -68,6 +68,21 @@ void printThinnest(const Mesh& mesh, const AxisSet* axes) {
       }
     }
     std::printf("\n");
+    if (k == 0 && std::getenv("EXOFIT_BENCH_SECTION")) {
+      // The cross-section through the thinnest face, in the plane of its normal n and the
+      // direction m ⟂ n nearest to the first principal axis of the nearby vertices.
+      const Eigen::Vector3d m = n.unitOrthogonal(), l = n.cross(m);
+      for (const Eigen::Vector3d& side : {m, l}) {
+        const Eigen::Vector3d other = n.cross(side);
+        std::printf("      section (n, %s):", &side == &m ? "m" : "l");
+        for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+          const Eigen::Vector3d q = Eigen::Vector3d(mesh.vertices.row(v)) - p;
+          if (std::abs(q.dot(other)) < 0.35 && q.norm() < 8.0)
+            std::printf(" (%.1f,%.1f)", q.dot(side), q.dot(n));
+        }
+        std::printf("\n");
+      }
+    }
   }
 }
 

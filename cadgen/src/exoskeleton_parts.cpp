@@ -193,7 +193,8 @@ PartModel linkBetween(const Context& c, std::string name, const JointStack& from
                                   std::max(stripHalfWidth(from, c.o), stripHalfWidth(to, c.o)),
                                   {.startMm = layer,
                                    .endMm = to.proximalLayerMm,
-                                   .baseMm = c.g,
+                                   .startBaseMm = floor(from.station.pointMm).first,
+                                   .endBaseMm = floor(to.station.pointMm).first,
                                    .holdStartMm = holdOver(from, c.o)},
                                   floor));
   addDistalBoss(part, from, c.o);
@@ -291,7 +292,8 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
                                     stripHalfWidth(j4, c.o),
                                     {.startMm = j4.distalLayerMm,
                                      .endMm = endLayer,
-                                     .baseMm = c.g,
+                                     .startBaseMm = floor(s4->pointMm).first,
+                                     .endBaseMm = floor(*end).first,
                                      .holdStartMm = holdOver(j4, c.o),
                                      .holdEndMm = 4.0},
                                     floor));
@@ -317,10 +319,14 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     const double startLayer =
         std::max(c.g, ring.innerRadiusMm + 0.5 - (*start - ringBottom).norm());
     PartModel part{.name = "inner_ring", .role = "sliding_ring_inner_cuff"};
-    part.layers.push_back(pathLayer(
-        straightSkinPath(c.skin, *start, s5->pointMm, side5), stripHalfWidth(j5, c.o),
-        {.startMm = startLayer, .endMm = j5.proximalLayerMm, .baseMm = c.g, .holdStartMm = 4.0},
-        floor));
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5),
+                                    stripHalfWidth(j5, c.o),
+                                    {.startMm = startLayer,
+                                     .endMm = j5.proximalLayerMm,
+                                     .startBaseMm = floor(*start).first,
+                                     .endBaseMm = floor(s5->pointMm).first,
+                                     .holdStartMm = 4.0},
+                                    floor));
     part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerA));
     addProximalBoss(part, j5, c.o);
     part.boundsMm = boxAround({*start, s5->pointMm, s5->pointMm + j5.proximalTo * s5->outward},
@@ -359,7 +365,8 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
                                     stripHalfWidth(j5, c.o),
                                     {.startMm = j5.distalLayerMm,
                                      .endMm = c.g,
-                                     .baseMm = c.g,
+                                     .startBaseMm = floor(s5->pointMm).first,
+                                     .endBaseMm = floor(*end).first,
                                      .holdStartMm = holdOver(j5, c.o)},
                                     floor));
     part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g));
@@ -373,11 +380,16 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     parts.push_back(std::move(part));
   }
   {
+    // The bracelet sits on the forearm just proximal to P8, its distal edge at the wrist
+    // joint: centred on P8 it would reach over the wrist crease onto the hand (and on the
+    // synthetic subject over the arm's end cap, where its rim measured 2.59 mm), and block
+    // wrist flexion.
+    const Vec centre = wrist - 0.5 * d.wristBandWidthMm * fa;
     PartModel part{.name = "wrist_bracelet", .role = "wrist_bracelet"};
-    part.layers.push_back(bandLayer(wrist, fa, sideF, d.wristBandWidthMm, coverage, c.g));
-    addBandSlots(part, c.skin, wrist, fa, sideF, d.wristBandWidthMm, coverage, d);
+    part.layers.push_back(bandLayer(centre, fa, sideF, d.wristBandWidthMm, coverage, c.g));
+    addBandSlots(part, c.skin, centre, fa, sideF, d.wristBandWidthMm, coverage, d);
     part.boundsMm =
-        boxAround(bandSkinPoints(c.skin, wrist, fa, sideF, d.wristBandWidthMm), c.g + c.w + 8.0);
+        boxAround(bandSkinPoints(c.skin, centre, fa, sideF, d.wristBandWidthMm), c.g + c.w + 8.0);
     part.skinFitted = true;
     parts.push_back(std::move(part));
   }

@@ -229,8 +229,8 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
   // Ramp lengths for the slope limit (a smoothstep's steepest slope is 1.5 × rise / length),
   // shortened together when the link is too short for both; the wall stays w on steeper ramps
   // (slopedShellValue), they are only less smooth.
-  const double riseStart = std::max(0.0, profile.startMm - profile.baseMm);
-  const double riseEnd = std::max(0.0, profile.endMm - profile.baseMm);
+  const double riseStart = std::max(0.0, profile.startMm - profile.startBaseMm);
+  const double riseEnd = std::max(0.0, profile.endMm - profile.endBaseMm);
   double lengthStart = 1.5 * riseStart / profile.maxSlope;
   double lengthEnd = 1.5 * riseEnd / profile.maxSlope;
   const double room = total - profile.holdStartMm - profile.holdEndMm;
@@ -249,7 +249,7 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
       const double d = (q - path[i] - t * e).norm();
       if (d < best) best = d, at = along[i] + t * (along[i + 1] - along[i]);
     }
-    LayerSample out{best - halfWidthMm, profile.baseMm, 0.0};
+    LayerSample out{best - halfWidthMm, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
     if (floor) {
       const auto [inner, slope] = floor(q);
       out.innerMm = inner, out.slope = slope;

@@ -73,13 +73,17 @@ std::vector<Vec> skinPath(const SkinSurface& skin, const Vec& a, const Vec& b, c
                           int samples = 24);
 
 // How a link's inner surface runs along its path (skin distances, mm): at `startMm` over the
-// first `holdStartMm` of arc (over the joint it leaves), at the floor (`baseMm`, or the floor
-// function) in between, at `endMm` over the last `holdEndMm`; joined by smoothstep ramps whose
-// slope stays ≤ maxSlope where the link is long enough.
+// first `holdStartMm` of arc (over the joint it leaves), at the floor (the floor function, else
+// the larger base) in between, at `endMm` over the last `holdEndMm`; joined by smoothstep ramps
+// whose slope stays ≤ maxSlope where the link is long enough.
 struct LinkProfile {
-  double startMm = 0.0, endMm = 0.0, baseMm = 0.0;
+  double startMm = 0.0, endMm = 0.0;
+  double startBaseMm = 0.0, endBaseMm = 0.0;  // the floor each ramp descends to (tangentially)
   double holdStartMm = 0.0, holdEndMm = 0.0;
-  double maxSlope = 0.8;
+  // Steepest ramp slope. A smoothstep of slope k over rise Δ bends with radius L²/(6Δ); at 0.8
+  // that was ~7 mm on the synthetic subject and the ramps measured 2.6–2.8 mm against 3 mm
+  // (the √(1+k²) stretch is exact only for plane ramps); 0.5 bends ≥ 2.6 × farther.
+  double maxSlope = 0.5;
 };
 // The floor a link keeps at a footprint (inner surface, its slope): the clearance g, raised
 // where the link passes over another part.
