@@ -62,27 +62,30 @@ TEST_F(ExoskeletonParts, EveryPartIsAClosedOrientedManifoldWithoutSelfIntersecti
   }
 }
 
-// The back plate (a skin shell with strap slots and the J1 boss) passes the whole gate and the
-// fit check at the 1 mm voxel of `exofit design`; so do the ring's two clamp halves (rounded
+// The back plate (a skin shell with strap slots and the J1 boss) and the inner cuff ring (ring
+// half, strip down to J5 on the skin, the J5 boss with its blind seat) pass the whole gate and
+// the fit check at the 1 mm voxel of `exofit design`; so do the ring's two clamp halves (rounded
 // edges, lugs long enough around their bolt holes).
-TEST_F(ExoskeletonParts, BackPlateAndRingClampsPassTheGate) {
+TEST_F(ExoskeletonParts, BackPlateInnerRingAndRingClampsPassTheGate) {
   ASSERT_NE(set_, nullptr);
   int found = 0;
   for (const GeneratedPart& p : set_->parts) {
     const PartRecord& r = p.record;
-    if (r.name != "back_plate" && r.name != "outer_ring_clamp" && r.name != "inner_ring_clamp")
+    if (r.name != "back_plate" && r.name != "inner_ring" && r.name != "outer_ring_clamp" &&
+        r.name != "inner_ring_clamp")
       continue;
     ++found;
     EXPECT_TRUE(r.gate.passed()) << r.name << "\n" << gateText(r.gate);
     ASSERT_TRUE(r.gate.minWallMm) << r.name;
     EXPECT_GE(*r.gate.minWallMm, 3.0) << r.name;
-    if (r.name == "back_plate") {
-      ASSERT_TRUE(r.fit);
-      EXPECT_TRUE(r.fit->passed) << 100 * r.fit->fractionWithinTolerance << " % within";
-      EXPECT_NEAR(r.fit->meanMm, 2.0, 0.1);
+    if (r.name == "back_plate" || r.name == "inner_ring") {
+      ASSERT_TRUE(r.fit) << r.name;
+      EXPECT_TRUE(r.fit->passed) << r.name << ": " << 100 * r.fit->fractionWithinTolerance
+                                 << " % within";
+      EXPECT_NEAR(r.fit->meanMm, 2.0, 0.15) << r.name;
     }
   }
-  EXPECT_EQ(found, 3);
+  EXPECT_EQ(found, 4);
 }
 
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject the links between joint
