@@ -88,11 +88,12 @@ TEST_F(ExoskeletonParts, BackPlateInnerRingAndRingClampsPassTheGate) {
   EXPECT_EQ(found, 4);
 }
 
-// KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject the links between joint
-// stacks, the ring parts and the cuffs do not yet hold the requested 3 mm wall everywhere and
-// the links do not follow the skin at g ± 0.3 mm (shoulder_link is also two pieces), so this
-// acceptance test of issue 7 is disabled until the part geometry is fixed; exofit cadgen
-// refuses to write those parts and names the cause.
+// KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject A2 leaves the skin almost
+// tangentially at J2, and the clavicle and shoulder links' J2 bosses keep sub-millimetre slivers
+// there; the upper-arm and forearm links' strips still measure 2–2.6 mm at the rims of their
+// ramps and the wrist bracelet 2.76 mm at a strap slot's end. This acceptance test of issue 7
+// stays disabled until they hold 3 mm; exofit cadgen refuses to write those parts and names
+// the cause.
 TEST_F(ExoskeletonParts, DISABLED_EveryPartPassesTheGateAndTheFitCheck) {
   ASSERT_NE(set_, nullptr);
   std::vector<std::string> names;
