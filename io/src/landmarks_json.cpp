@@ -46,6 +46,21 @@ std::unexpected<Error> pass(const Result<T>& r) {
   return std::unexpected(r.error());
 }
 
+// A rule field added after schema version 1 was first written: absent keeps `value`, the rule of
+// that time; present, it must name one of `choices`.
+template <class Rule>
+Status readRule(const json& j, const char* key, std::optional<Rule> (*parse)(std::string_view),
+                std::string_view choices, Rule& value) {
+  if (!j.contains(key)) return {};
+  const std::optional<Rule> r =
+      j[key].is_string() ? parse(j[key].get<std::string>()) : std::nullopt;
+  if (!r)
+    return fail(ErrorCode::SchemaMismatch,
+                fmt::format("landmarks.options.{} must be {}", key, choices));
+  value = *r;
+  return {};
+}
+
 Result<LandmarkOptions> optionsFrom(const json& j) {
   LandmarkOptions o;
   const std::string_view w = "landmarks.options";
@@ -67,31 +82,12 @@ Result<LandmarkOptions> optionsFrom(const json& j) {
   o.p4 = *r4;
   o.l3 = *r3;
   o.axilla = *ra;
-  // Added after schema version 1 was first written: absent means the rule of that time.
-  if (j.contains("gh_rule")) {
-    const auto g =
-        j["gh_rule"].is_string() ? parseGhRule(j["gh_rule"].get<std::string>()) : std::nullopt;
-    if (!g)
-      return fail(ErrorCode::SchemaMismatch,
-                  "landmarks.options.gh_rule must be \"deltoid_midpoint\" or \"humerus_axis\"");
-    o.gh = *g;
-  }
-  if (j.contains("elbow_rule")) {
-    const auto e = j["elbow_rule"].is_string() ? parseElbowRule(j["elbow_rule"].get<std::string>())
-                                               : std::nullopt;
-    if (!e)
-      return fail(ErrorCode::SchemaMismatch,
-                  "landmarks.options.elbow_rule must be \"fold_line\" or \"axes_crossing\"");
-    o.elbow = *e;
-  }
-  if (j.contains("wrist_rule")) {
-    const auto r = j["wrist_rule"].is_string() ? parseWristRule(j["wrist_rule"].get<std::string>())
-                                               : std::nullopt;
-    if (!r)
-      return fail(ErrorCode::SchemaMismatch,
-                  "landmarks.options.wrist_rule must be \"section_centroid\" or \"forearm_axis\"");
-    o.wrist = *r;
-  }
+  for (const Status& rule :
+       {readRule(j, "gh_rule", parseGhRule, R"("deltoid_midpoint" or "humerus_axis")", o.gh),
+        readRule(j, "elbow_rule", parseElbowRule, R"("fold_line" or "axes_crossing")", o.elbow),
+        readRule(j, "wrist_rule", parseWristRule, R"("section_centroid" or "forearm_axis")",
+                 o.wrist)})
+    if (!rule) return std::unexpected(rule.error());
   double* slots[] = {&o.sampleSpacingMm, &o.silhouettePixelMm, &o.scDepthMm, &o.bulgeScaleMm,
                      &o.minConfidence};
   const char* names[] = {"sample_spacing_mm", "silhouette_pixel_mm", "sc_depth_mm",
