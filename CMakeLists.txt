@@ -16,6 +16,7 @@ option(EXOFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(EXOFIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(EXOFIT_BUILD_SLOW_TESTS "Build the test executables labelled slow" ON)
 option(EXOFIT_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(EXOFIT_UNITY_TESTS "Compile each test executable in unity batches of 8 files" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake"
      "/usr/lib/x86_64-linux-gnu/cmake/OpenVDB")

@@ -47,6 +47,11 @@ function(exofit_test module)
       EXOFIT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
       EXOFIT_CLI_PATH="$<TARGET_FILE:exofit>")
   exofit_apply_warnings(${exe})
+  if(EXOFIT_UNITY_TESTS)
+    # Test files spend most of their CPU parsing and instantiating the same GoogleTest,
+    # nlohmann-json and Eigen code; a batch of 8 parses it once (docs/performance.md "CI").
+    set_target_properties(${exe} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   set(props "")
   if(ARG_LABELS)
     set(props PROPERTIES LABELS "${ARG_LABELS}")

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "c3d_writer.h"
+#include "test_files.h"
 
 namespace exofit::io {
 namespace {
@@ -17,7 +18,7 @@ using test::C3dProcessor;
 using test::C3dSpec;
 using test::writeC3d;
 
-const fs::path kData = fs::path(EXOFIT_SHARED_DATA_DIR);
+using test::kSharedData;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 C3dSpec twoMarkers(C3dProcessor p, bool floats) {
@@ -37,7 +38,7 @@ Result<LoadedMocap> parse(const std::string& bytes, const MocapReadOptions& o = 
 }
 
 void skipWithoutData() {
-  if (!fs::exists(kData)) GTEST_SKIP() << "shared data not found at " << kData;
+  if (!fs::exists(kSharedData)) GTEST_SKIP() << "shared data not found at " << kSharedData;
 }
 
 // Every processor format and both storages decode to the positions written (integer storage
@@ -164,7 +165,7 @@ TEST(MocapC3d, TruncatedFramesCanBeKept) {
 
 TEST(MocapC3d, ReadsTheEzc3dVendorFiles) {
   skipWithoutData();
-  const fs::path dir = kData / "ezc3d-testfiles";
+  const fs::path dir = kSharedData / "ezc3d-testfiles";
   {
     Result<LoadedMocap> q = readC3d(dir / "Qualisys.c3d");
     ASSERT_TRUE(q) << q.error().message;

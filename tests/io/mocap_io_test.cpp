@@ -7,12 +7,13 @@
 #include <filesystem>
 
 #include "exofit/core/atomic_file.h"
+#include "test_files.h"
 
 namespace exofit::io {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOFIT_SHARED_DATA_DIR);
+using test::kSharedData;
 
 TEST(MocapIo, ChoosesTheReaderByExtensionOrContent) {
   EXPECT_EQ(mocapFormatFromPath("a/B.C3D"), MocapFormat::C3d);
@@ -45,7 +46,7 @@ double halfUnitOfSixDigits(double value) {
 // The same trial as C3D (float) and as the Vicon CSV export: same labels, same gaps, and the
 // same positions to the CSV's printed resolution (6 significant digits: 5e-4 mm below 1000 mm).
 TEST(MocapIo, C3dAndCsvOfTheSameTrialAgree) {
-  const fs::path dir = kData / "pyomeca-irsst-upperlimb";
+  const fs::path dir = kSharedData / "pyomeca-irsst-upperlimb";
   if (!fs::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir;
   Result<LoadedMocap> c3d = readMocap(dir / "markers_analogs.c3d");
   Result<LoadedMocap> csv = readMocap(dir / "markers.csv");

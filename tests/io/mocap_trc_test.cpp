@@ -6,13 +6,15 @@
 #include <filesystem>
 #include <string>
 
+#include "test_files.h"
+
 namespace exofit::io {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOFIT_SHARED_DATA_DIR);
+using test::kSharedData;
 
-const std::string kGood =
+const std::string kGoodTrc =
     "PathFileType\t4\t(X/Y/Z)\tgood.trc\n"
     "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumF"
     "rames\n"
@@ -24,18 +26,12 @@ const std::string kGood =
     "2\t0.01\t1.5\t2.5\t3.5\t\t\t\n"
     "3\t0.02\t1\t2\t3\tNaN\tNaN\tNaN\n";
 
-Result<LoadedMocap> parse(const std::string& text, const MocapReadOptions& o = {}) {
+Result<LoadedMocap> parseTrcText(const std::string& text, const MocapReadOptions& o = {}) {
   return parseTrc(text, "test.trc", o);
 }
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const size_t at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
-}
-
 TEST(MocapTrc, ReadsPositionsAndGaps) {
-  Result<LoadedMocap> m = parse(kGood);
+  Result<LoadedMocap> m = parseTrcText(kGoodTrc);
   ASSERT_TRUE(m) << m.error().message;
   const MarkerTrajectories& t = m->trajectories;
   ASSERT_EQ(t.frameCount(), 3);
@@ -50,17 +46,17 @@ TEST(MocapTrc, ReadsPositionsAndGaps) {
 }
 
 TEST(MocapTrc, CommaSeparatedAndMetres) {
-  std::string text = kGood;
+  std::string text = kGoodTrc;
   for (char& c : text)
     if (c == '\t') c = ',';
-  text = replaced(text, ",mm,", ",m,");
-  Result<LoadedMocap> m = parse(text);
+  text = test::replacedOnce(text, ",mm,", ",m,");
+  Result<LoadedMocap> m = parseTrcText(text);
   ASSERT_TRUE(m) << m.error().message;
   EXPECT_EQ(m->trajectories.position(0, 1), Eigen::Vector3d(4000, 5000, 6000));
 }
 
 TEST(MocapTrc, FrameCountMismatchIsAWarning) {
-  Result<LoadedMocap> m = parse(replaced(kGood, "100\t100\t3", "100\t100\t7"));
+  Result<LoadedMocap> m = parseTrcText(test::replacedOnce(kGoodTrc, "100\t100\t3", "100\t100\t7"));
   ASSERT_TRUE(m) << m.error().message;
   EXPECT_EQ(m->info.declaredFrames, 7);
   EXPECT_EQ(m->info.storedFrames, 3);
@@ -70,30 +66,36 @@ TEST(MocapTrc, FrameCountMismatchIsAWarning) {
 TEST(MocapTrc, MalformedFilesGiveNamedErrors) {
   auto expect = [&](const std::string& text, ErrorCode code, const char* what) {
     SCOPED_TRACE(what);
-    Result<LoadedMocap> m = parse(text);
+    Result<LoadedMocap> m = parseTrcText(text);
     ASSERT_FALSE(m);
     EXPECT_EQ(m.error().code, code) << m.error().message;
   };
   expect("Frame#\tTime\n", ErrorCode::UnsupportedFormat, "no PathFileType");
-  expect(kGood.substr(0, kGood.find("Frame#")), ErrorCode::TruncatedFile, "header cut");
-  expect(replaced(kGood, "Frame#", "Frame"), ErrorCode::MalformedFile, "no Frame# line");
-  expect(replaced(kGood, "1.5\t2.5", "1.5\tabc"), ErrorCode::MalformedFile, "non-number");
-  expect(replaced(kGood, "\tmm\t", "\tinch\t"), ErrorCode::UnitsUndetermined, "unit");
-  expect(replaced(kGood, "\tA\t\t\tB", "\t\t\t\t\t"), ErrorCode::MissingData, "no markers");
-  expect(replaced(kGood, "\tA\t\t\tB", "\tA\t\tB\t"), ErrorCode::MalformedFile, "label column");
-  expect(kGood.substr(0, kGood.find("1\t0\t1")), ErrorCode::MissingData, "no rows");
-  expect(replaced(kGood, "4\t5\t6\n", "4\t5\t6\t7\n"), ErrorCode::MalformedFile, "extra column");
-  expect(replaced(kGood, "2\t0.01", "x\t0.01"), ErrorCode::MalformedFile, "frame number");
-  const std::string cut = kGood.substr(0, kGood.size() - 8);
+  expect(kGoodTrc.substr(0, kGoodTrc.find("Frame#")), ErrorCode::TruncatedFile, "header cut");
+  expect(test::replacedOnce(kGoodTrc, "Frame#", "Frame"), ErrorCode::MalformedFile,
+         "no Frame# line");
+  expect(test::replacedOnce(kGoodTrc, "1.5\t2.5", "1.5\tabc"), ErrorCode::MalformedFile,
+         "non-number");
+  expect(test::replacedOnce(kGoodTrc, "\tmm\t", "\tinch\t"), ErrorCode::UnitsUndetermined, "unit");
+  expect(test::replacedOnce(kGoodTrc, "\tA\t\t\tB", "\t\t\t\t\t"), ErrorCode::MissingData,
+         "no markers");
+  expect(test::replacedOnce(kGoodTrc, "\tA\t\t\tB", "\tA\t\tB\t"), ErrorCode::MalformedFile,
+         "label column");
+  expect(kGoodTrc.substr(0, kGoodTrc.find("1\t0\t1")), ErrorCode::MissingData, "no rows");
+  expect(test::replacedOnce(kGoodTrc, "4\t5\t6\n", "4\t5\t6\t7\n"), ErrorCode::MalformedFile,
+         "extra column");
+  expect(test::replacedOnce(kGoodTrc, "2\t0.01", "x\t0.01"), ErrorCode::MalformedFile,
+         "frame number");
+  const std::string cut = kGoodTrc.substr(0, kGoodTrc.size() - 8);
   expect(cut, ErrorCode::TruncatedFile, "last row cut");
-  Result<LoadedMocap> kept = parse(cut, {.truncated = TruncatedData::KeepCompleteFrames});
+  Result<LoadedMocap> kept = parseTrcText(cut, {.truncated = TruncatedData::KeepCompleteFrames});
   ASSERT_TRUE(kept) << kept.error().message;
   EXPECT_EQ(kept->trajectories.frameCount(), 2);
 }
 
 // Seth et al. 2019: 18 files, some with NumFrames ≠ rows and one with another marker order.
 TEST(MocapTrc, ReadsEverySeth2019File) {
-  const fs::path dir = kData / "thoracoscapular-seth2019-trc";
+  const fs::path dir = kSharedData / "thoracoscapular-seth2019-trc";
   if (!fs::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir;
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
@@ -127,7 +129,7 @@ TEST(MocapTrc, ReadsEverySeth2019File) {
 }
 
 TEST(MocapTrc, ReadsThePyomecaCommaSeparatedFile) {
-  const fs::path file = kData / "pyomeca-irsst-upperlimb" / "markers.trc";
+  const fs::path file = kSharedData / "pyomeca-irsst-upperlimb" / "markers.trc";
   if (!fs::exists(file)) GTEST_SKIP() << "shared data not found at " << file;
   Result<LoadedMocap> m = readTrc(file);
   ASSERT_TRUE(m) << m.error().message;

@@ -6,30 +6,26 @@
 #include <filesystem>
 #include <string>
 
+#include "test_files.h"
+
 namespace exofit::io {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOFIT_SHARED_DATA_DIR);
+using test::kSharedData;
 
-const std::string kGood =
+const std::string kGoodCsv =
     "\xEF\xBB\xBF"
     "Devices\r\n100\r\n,,Force\r\nFrame,Sub Frame,Fx\r\n,,N\r\n1,0,3.5\r\n\r\n"
     "Trajectories\r\n100\r\n,,S:A,,,S:B,,\r\nFrame,Sub Frame,X,Y,Z,X,Y,Z\r\n,,mm,mm,mm,mm,mm,mm\r\n"
     "1,0,1,2,3,4,5,6\r\n2,0,1.5,2.5,3.5,,,\r\n";
 
-Result<LoadedMocap> parse(const std::string& text, const MocapReadOptions& o = {}) {
+Result<LoadedMocap> parseCsvText(const std::string& text, const MocapReadOptions& o = {}) {
   return parseViconCsv(text, "test.csv", o);
 }
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const size_t at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
-}
-
 TEST(MocapViconCsv, FindsTheTrajectoriesSection) {
-  Result<LoadedMocap> m = parse(kGood);
+  Result<LoadedMocap> m = parseCsvText(kGoodCsv);
   ASSERT_TRUE(m) << m.error().message;
   const MarkerTrajectories& t = m->trajectories;
   ASSERT_EQ(t.frameCount(), 2);
@@ -42,26 +38,29 @@ TEST(MocapViconCsv, FindsTheTrajectoriesSection) {
 TEST(MocapViconCsv, MalformedFilesGiveNamedErrors) {
   auto expect = [&](const std::string& text, ErrorCode code, const char* what) {
     SCOPED_TRACE(what);
-    Result<LoadedMocap> m = parse(text);
+    Result<LoadedMocap> m = parseCsvText(text);
     ASSERT_FALSE(m);
     EXPECT_EQ(m.error().code, code) << m.error().message;
   };
   expect("x,y,z\n1,2,3\n", ErrorCode::UnsupportedFormat, "not a Vicon export");
-  expect(kGood.substr(0, kGood.find("Trajectories")), ErrorCode::MissingData, "no trajectories");
-  expect(kGood.substr(0, kGood.find("Frame,Sub Frame,X")), ErrorCode::TruncatedFile, "header cut");
-  expect(replaced(kGood, "Trajectories\r\n100", "Trajectories\r\nfast"), ErrorCode::MalformedFile,
-         "rate");
-  expect(replaced(kGood, "Frame,Sub Frame,X", "Frme,Sub Frame,X"), ErrorCode::MalformedFile,
-         "component line");
-  expect(replaced(kGood, ",,mm,mm,mm,mm,mm,mm", ",,mm,mm,mm,ft,mm,mm"),
+  expect(kGoodCsv.substr(0, kGoodCsv.find("Trajectories")), ErrorCode::MissingData,
+         "no trajectories");
+  expect(kGoodCsv.substr(0, kGoodCsv.find("Frame,Sub Frame,X")), ErrorCode::TruncatedFile,
+         "header cut");
+  expect(test::replacedOnce(kGoodCsv, "Trajectories\r\n100", "Trajectories\r\nfast"),
+         ErrorCode::MalformedFile, "rate");
+  expect(test::replacedOnce(kGoodCsv, "Frame,Sub Frame,X", "Frme,Sub Frame,X"),
+         ErrorCode::MalformedFile, "component line");
+  expect(test::replacedOnce(kGoodCsv, ",,mm,mm,mm,mm,mm,mm", ",,mm,mm,mm,ft,mm,mm"),
          ErrorCode::UnitsUndetermined, "unit");
-  expect(replaced(kGood, "1.5,2.5", "1.5,x"), ErrorCode::MalformedFile, "non-number");
-  expect(replaced(kGood, ",,S:A,,,S:B,,", ",,,,,,,"), ErrorCode::MissingData, "no markers");
-  expect(kGood.substr(0, kGood.size() - 9), ErrorCode::TruncatedFile, "last row cut");
+  expect(test::replacedOnce(kGoodCsv, "1.5,2.5", "1.5,x"), ErrorCode::MalformedFile, "non-number");
+  expect(test::replacedOnce(kGoodCsv, ",,S:A,,,S:B,,", ",,,,,,,"), ErrorCode::MissingData,
+         "no markers");
+  expect(kGoodCsv.substr(0, kGoodCsv.size() - 9), ErrorCode::TruncatedFile, "last row cut");
 }
 
 TEST(MocapViconCsv, ReadsEveryUeAdlFile) {
-  const fs::path dir = kData / "ue-adl-database";
+  const fs::path dir = kSharedData / "ue-adl-database";
   if (!fs::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir;
   int files = 0;
   for (const char* sub : {"static", "trials"})

@@ -5,6 +5,7 @@
 
 #include <numbers>
 
+#include "exofit/core/angles.h"
 #include "exofit/mannequin/makehuman_pose.h"
 #include "exofit/mannequin/makehuman_subject.h"
 #include "makehuman_synthetic.h"
@@ -13,8 +14,6 @@
 
 namespace exofit::mannequin {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 double weightOf(const std::vector<WeightedTarget>& targets, const std::string& name) {
   for (const auto& t : targets)

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "exofit/core/angles.h"
 #include "exofit/mannequin/makehuman_morph.h"
 #include "makehuman_synthetic.h"
 #include "makehuman_test_data.h"
@@ -14,8 +15,6 @@
 
 namespace exofit::mannequin {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 const MakeHumanAssets& syntheticAssets() {
   static const MakeHumanAssets assets = [] {

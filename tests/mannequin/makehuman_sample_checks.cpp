@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "exofit/core/angles.h"
 #include "makehuman_test_data.h"
 
 namespace exofit::test {
@@ -14,8 +15,6 @@ namespace exofit::test {
 using namespace exofit::mannequin;
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Vector3d vec(const nlohmann::json& a) {
   return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()};

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "exofit/core/angles.h"
 #include "exofit/core/mesh_validation.h"
 #include "makehuman_sample_checks.h"
 #include "makehuman_synthetic.h"
@@ -16,8 +17,6 @@
 
 namespace exofit::mannequin {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // One posed sample here (extra targets, the default pose); all nine in makehuman_slow_test.cpp.
 TEST(MakeHumanSubject, ReproducesAPosedSample) {

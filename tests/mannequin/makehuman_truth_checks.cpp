@@ -7,13 +7,12 @@
 #include <numbers>
 #include <utility>
 
+#include "exofit/core/angles.h"
 #include "exofit/core/mesh_validation.h"
 
 namespace exofit::test {
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Winding number of the closed triangle mesh about `p`: the triangles' solid angles summed
 // (Van Oosterom & Strackee 1983) over 4π; 1 inside an outward-oriented surface, 0 outside.

@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 
+#include "exofit/core/angles.h"
 #include "exofit/core/mesh_validation.h"
 #include "mesh_probes.h"
 
@@ -15,7 +16,6 @@ namespace exofit::mannequin {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 MannequinOptions options(std::string_view preset = "male_p50", Side side = Side::Right) {
   MannequinOptions o;

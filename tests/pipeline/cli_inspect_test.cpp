@@ -16,11 +16,8 @@ namespace exofit {
 namespace {
 
 namespace fs = std::filesystem;
+using test::parseJson;
 using test::runCli;
-
-nlohmann::json parseJson(const std::string& text) {
-  return nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-}
 
 TEST(Cli, HelpAndVersionExitZero) {
   const auto help = runCli({"--help"});

@@ -21,11 +21,8 @@ namespace exofit {
 namespace {
 
 namespace fs = std::filesystem;
+using test::parseJson;
 using test::runCli;
-
-nlohmann::json parseJson(const std::string& text) {
-  return nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-}
 
 std::string writeCloud(const test::TempDir& dir, const std::string& name, const Vertices& p) {
   PointCloud c;

@@ -2,6 +2,7 @@
 // Runs the built exofit CLI (EXOFIT_CLI_PATH) as a child process and captures what it says.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,9 @@ CliResult runCli(const std::vector<std::string>& args);
 
 // The same as user nobody (65534); nullopt when privileges cannot be dropped.
 std::optional<CliResult> runCliAsNobody(const std::vector<std::string>& args);
+
+// A CLI's --json output as a document; a discarded (is_discarded()) value when it is not JSON.
+nlohmann::json parseJson(const std::string& text);
 
 // The lines of a text, without their newlines.
 std::vector<std::string> lines(const std::string& text);

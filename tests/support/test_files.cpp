@@ -2,6 +2,7 @@
 #include "test_files.h"
 
 #include <grp.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,6 +63,13 @@ std::optional<int> runAsNobody(const std::function<int()>& check) {
   const int code = WEXITSTATUS(status);
   if (code == 255) return std::nullopt;
   return code;
+}
+
+std::string replacedOnce(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at == std::string::npos) return s;
+  return s.replace(at, from.size(), to);
 }
 
 }  // namespace exofit::test

@@ -25,6 +25,13 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// ../shared/data beside the checkout (EXOFIT_SHARED_DATA_DIR): real third-party data that tests
+// use when it is there and skip without.
+inline const std::filesystem::path kSharedData{EXOFIT_SHARED_DATA_DIR};
+
+// `s` with the first occurrence of `from` replaced by `to`; a test failure when there is none.
+std::string replacedOnce(std::string s, const std::string& from, const std::string& to);
+
 // The whole file as bytes (empty when it cannot be read).
 std::string readBytes(const std::filesystem::path& path);
 

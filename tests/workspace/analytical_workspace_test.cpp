@@ -5,6 +5,7 @@
 
 #include <numbers>
 
+#include "exofit/core/angles.h"
 #include "exofit/kinematics/batch_fk.h"
 #include "exofit/kinematics/forward_kinematics.h"
 #include "exofit/workspace/concave_hull.h"
@@ -15,20 +16,18 @@ namespace {
 using kinematics::ExoskeletonModel;
 using kinematics::Variant;
 
-double rad(double deg) { return deg * std::numbers::pi / 180.0; }
-
 // The Table 2 chain with γ1 over −20…20°, so that a 20° grid holds γ1 = 0 (the no-clavicle
 // variant's fixed angle).
 ExoskeletonModel symmetricClavicleModel(Variant variant) {
   kinematics::ModelSpec spec = kinematics::table2Model(variant).spec();
-  spec.jointRanges[0] = {rad(-20.0), rad(20.0)};
+  spec.jointRanges[0] = {radians(-20.0), radians(20.0)};
   return *ExoskeletonModel::create(spec);
 }
 
 TEST(AnalyticalWorkspace, GridCountsFollowTheStepAndEveryPointIsTheClosedForm) {
   const ExoskeletonModel model = kinematics::table2Model(Variant::CoronalClavicle);
   // Table 4 spans 20°, 200°, 240°, 120° and the elbow's 145°: at 30° that is 2, 8, 9, 5, 6.
-  Result<AnalyticalWorkspace> w = computeAnalyticalWorkspace(model, {.gridStepRad = rad(30.0)});
+  Result<AnalyticalWorkspace> w = computeAnalyticalWorkspace(model, {.gridStepRad = radians(30.0)});
   ASSERT_TRUE(w) << w.error().message;
   EXPECT_EQ(w->gridSamples, (std::array<int, kJointCount>{2, 8, 9, 5, 6}));
   EXPECT_EQ(w->poses, 2 * 8 * 9 * 5 * 6);
@@ -47,7 +46,7 @@ TEST(AnalyticalWorkspace, GridCountsFollowTheStepAndEveryPointIsTheClosedForm) {
 
 TEST(AnalyticalWorkspace, NoClavicleSweepsOneClavicleAngle) {
   Result<AnalyticalWorkspace> w = computeAnalyticalWorkspace(
-      kinematics::table2Model(Variant::NoClavicle), {.gridStepRad = rad(30.0)});
+      kinematics::table2Model(Variant::NoClavicle), {.gridStepRad = radians(30.0)});
   ASSERT_TRUE(w) << w.error().message;
   EXPECT_EQ(w->gridSamples[0], 1);
   EXPECT_EQ(w->poses, 8 * 9 * 5 * 6);
@@ -74,9 +73,9 @@ TEST(AnalyticalWorkspace, QuasiRandomPosesAreTheSequenceOverTheRangeBox) {
 }
 
 TEST(AnalyticalWorkspace, ElbowOverrideReplacesTheElbowRange) {
-  Result<AnalyticalWorkspace> w =
-      computeAnalyticalWorkspace(kinematics::table2Model(Variant::CoronalClavicle),
-                                 {.gridStepRad = rad(30.0), .elbowRangeRad = JointRange{0.0, 0.0}});
+  Result<AnalyticalWorkspace> w = computeAnalyticalWorkspace(
+      kinematics::table2Model(Variant::CoronalClavicle),
+      {.gridStepRad = radians(30.0), .elbowRangeRad = JointRange{0.0, 0.0}});
   ASSERT_TRUE(w) << w.error().message;
   EXPECT_EQ(w->gridSamples[4], 1);
   EXPECT_EQ(w->rangesRad[4].maxRad, 0.0);
@@ -96,24 +95,24 @@ TEST(AnalyticalWorkspace, ElbowOverrideReplacesTheElbowRange) {
 TEST(AnalyticalWorkspace, BadSamplingIsNamed) {
   const ExoskeletonModel model = kinematics::table2Model(Variant::CoronalClavicle);
   for (const SweepOptions& o :
-       {SweepOptions{.gridStepRad = 0.0}, SweepOptions{.gridStepRad = rad(181.0)},
+       {SweepOptions{.gridStepRad = 0.0}, SweepOptions{.gridStepRad = radians(181.0)},
         SweepOptions{.gridStepRad = std::numeric_limits<double>::quiet_NaN()},
         SweepOptions{.sampling = SweepSampling::QuasiRandom, .samples = 3},
-        SweepOptions{.gridStepRad = rad(1.0), .maxPoses = 1000000},
-        SweepOptions{.elbowRangeRad = JointRange{rad(90.0), rad(10.0)}}}) {
+        SweepOptions{.gridStepRad = radians(1.0), .maxPoses = 1000000},
+        SweepOptions{.elbowRangeRad = JointRange{radians(90.0), radians(10.0)}}}) {
     Result<AnalyticalWorkspace> w = computeAnalyticalWorkspace(model, o);
     ASSERT_FALSE(w);
     EXPECT_EQ(w.error().code, ErrorCode::InvalidArgument) << w.error().message;
   }
   Result<AnalyticalWorkspace> big =
-      computeAnalyticalWorkspace(model, {.gridStepRad = rad(1.0), .maxPoses = 1000000});
+      computeAnalyticalWorkspace(model, {.gridStepRad = radians(1.0), .maxPoses = 1000000});
   EXPECT_NE(big.error().message.find("quasi-random"), std::string::npos) << big.error().message;
 }
 
 TEST(AnalyticalWorkspace, TheClavicleOnlyAddsVolume) {
   // With γ1 = 0 on the coronal grid, the no-clavicle cloud is a subset of the coronal one, so
   // its convex hull cannot be larger; [PM18] Table 6 has the coronal workspace 31 % larger.
-  const SweepOptions o{.gridStepRad = rad(20.0)};
+  const SweepOptions o{.gridStepRad = radians(20.0)};
   Result<AnalyticalWorkspace> none =
       computeAnalyticalWorkspace(symmetricClavicleModel(Variant::NoClavicle), o);
   Result<AnalyticalWorkspace> coronal =
@@ -136,9 +135,9 @@ TEST(AnalyticalWorkspace, DeterministicWithAnyThreadCount) {
   const ExoskeletonModel model = kinematics::table2Model(Variant::CoronalClavicle);
   for (SweepSampling s : {SweepSampling::Grid, SweepSampling::QuasiRandom}) {
     Result<AnalyticalWorkspace> a = computeAnalyticalWorkspace(
-        model, {.sampling = s, .gridStepRad = rad(25.0), .samples = 5000, .threads = 1});
+        model, {.sampling = s, .gridStepRad = radians(25.0), .samples = 5000, .threads = 1});
     Result<AnalyticalWorkspace> b = computeAnalyticalWorkspace(
-        model, {.sampling = s, .gridStepRad = rad(25.0), .samples = 5000, .threads = 0});
+        model, {.sampling = s, .gridStepRad = radians(25.0), .samples = 5000, .threads = 0});
     ASSERT_TRUE(a && b);
     EXPECT_TRUE(a->cloud.points == b->cloud.points);
   }

@@ -7,12 +7,13 @@
 #include <limits>
 
 #include "exofit/io/mocap_io.h"
+#include "test_files.h"
 
 namespace exofit::workspace {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOFIT_SHARED_DATA_DIR);
+using test::kSharedData;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Rigid3 someLabFromBody() {
@@ -168,7 +169,7 @@ Result<AnatomicalCloud> cloudOf(const fs::path& file, Side side = Side::Right) {
 }
 
 TEST(AnatomicalCloud, PyomecaC3dAndCsvGiveTheSameCloudWithDropouts) {
-  const fs::path dir = kData / "pyomeca-irsst-upperlimb";
+  const fs::path dir = kSharedData / "pyomeca-irsst-upperlimb";
   if (!fs::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir;
   Result<AnatomicalCloud> a = cloudOf(dir / "markers_analogs.c3d");
   Result<AnatomicalCloud> b = cloudOf(dir / "markers.csv");
@@ -185,7 +186,7 @@ TEST(AnatomicalCloud, PyomecaC3dAndCsvGiveTheSameCloudWithDropouts) {
 }
 
 TEST(AnatomicalCloud, Seth2019ElbowDistancesArePreserved) {
-  const fs::path file = kData / "thoracoscapular-seth2019-trc" / "ABD01.trc";
+  const fs::path file = kSharedData / "thoracoscapular-seth2019-trc" / "ABD01.trc";
   if (!fs::exists(file)) GTEST_SKIP() << "shared data not found at " << file;
   Result<io::LoadedMocap> m = io::readMocap(file);
   ASSERT_TRUE(m);
@@ -201,7 +202,7 @@ TEST(AnatomicalCloud, Seth2019ElbowDistancesArePreserved) {
 }
 
 TEST(AnatomicalCloud, UeAdlBothArmsInTheirBaseFrames) {
-  const fs::path dir = kData / "ue-adl-database" / "trials";
+  const fs::path dir = kSharedData / "ue-adl-database" / "trials";
   if (!fs::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir;
   Result<AnatomicalCloud> right = cloudOf(dir / "ADL001FR1.csv", Side::Right);
   Result<AnatomicalCloud> left = cloudOf(dir / "ADL001FL1.csv", Side::Left);
@@ -217,7 +218,7 @@ TEST(AnatomicalCloud, UeAdlBothArmsInTheirBaseFrames) {
 }
 
 TEST(AnatomicalCloud, EzcTestFilesWithTheirPresets) {
-  const fs::path dir = kData / "ezc3d-testfiles";
+  const fs::path dir = kSharedData / "ezc3d-testfiles";
   if (!fs::exists(dir)) GTEST_SKIP() << "shared data not found at " << dir;
   Result<AnatomicalCloud> pig = cloudOf(dir / "read_NOTworking2.c3d");
   ASSERT_TRUE(pig) << pig.error().message;

@@ -5,6 +5,7 @@
 
 #include <numbers>
 
+#include "exofit/core/angles.h"
 #include "exofit/core/parameter_inputs.h"
 #include "exofit/kinematics/parameter_derivation.h"
 #include "synthetic_subject.h"
@@ -14,8 +15,6 @@ namespace exofit::workspace {
 namespace {
 
 using kinematics::Variant;
-
-double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
 SubjectParameters syntheticParams() {
   const auto inputs = parameterInputsFromTruth(test::syntheticTruth());
@@ -56,13 +55,13 @@ TEST(DeviceWorkspace, TheDeviceRangesDecide) {
   DeviceWorkspaceOptions o = quick();
   o.sweep.samples = 5000;
   DeviceConfig narrow = p.device;
-  narrow.jointRanges[1] = {0.0, rad(60.0)};  // abduction stops at 60°
+  narrow.jointRanges[1] = {0.0, radians(60.0)};  // abduction stops at 60°
   Result<DeviceWorkspace> full = computeDeviceWorkspace(p, p.device, Variant::CoronalClavicle, o);
   Result<DeviceWorkspace> less = computeDeviceWorkspace(p, narrow, Variant::CoronalClavicle, o);
   ASSERT_TRUE(full && less);
   EXPECT_LT(less->solid.hull.convexHullVolumeMm3, 0.8 * full->solid.hull.convexHullVolumeMm3);
   EXPECT_LT(less->volumeMm3(), 0.8 * full->volumeMm3());
-  EXPECT_DOUBLE_EQ(less->sweep.rangesRad[1].maxRad, rad(60.0));
+  EXPECT_DOUBLE_EQ(less->sweep.rangesRad[1].maxRad, radians(60.0));
   // γ1's range is taken from the subject's rest clavicle angle.
   EXPECT_NEAR(full->sweep.rangesRad[0].minRad, p.restAnglesRad[0] + p.device.jointRanges[0].minRad,
               1e-12);

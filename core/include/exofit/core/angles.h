@@ -7,6 +7,7 @@
 namespace exofit {
 
 inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kDeg = kPi / 180.0;  // one degree in radians: 35 * kDeg
 
 // Degrees → radians.
 constexpr double radians(double degrees) { return degrees * (kPi / 180.0); }
