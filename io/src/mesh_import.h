@@ -60,15 +60,18 @@ Result<ImportedMesh> readOff(const std::filesystem::path& path);
 // converted to mm). Errors: MalformedFile, EmptyFile, IndexOutOfRange, NonFiniteValue.
 Result<ImportedMesh> read3mf(const std::filesystem::path& path);
 
-// Writers of validated meshes (mm): bytes of the whole file.
-std::string binaryStlBytes(const Mesh& mesh);  // 80-byte header (not "solid…"), float32
-std::string binaryPlyBytes(const Mesh& mesh);  // little endian, float x y z, uchar rgb if set
-std::string objText(const Mesh& mesh);         // shortest round-trip decimals, 1-based faces
+// Writers of validated meshes whose coordinates are in `unit` (named in the header or comment
+// where the format has one): bytes of the whole file.
+std::string binaryStlBytes(const Mesh& mesh, LengthUnit unit);  // 80-byte header, float32
+std::string binaryPlyBytes(const Mesh& mesh, LengthUnit unit);  // little endian, uchar rgb if set
+std::string objText(const Mesh& mesh, LengthUnit unit);  // shortest round-trip decimals, 1-based
 std::string offText(const Mesh& mesh);
 
-// Writes a 3MF package with unit millimetre through lib3mf, atomically.
+// Writes a 3MF package through lib3mf, atomically, declaring `unit` as the model unit
+// (millimetre, centimetre or metre; decimetre coordinates are written as millimetres).
 // Errors: OutputWriteFailed.
-Status write3mf(const std::filesystem::path& path, const Mesh& mesh);
+Status write3mf(const std::filesystem::path& path, const Mesh& mesh,
+                LengthUnit unit = LengthUnit::Millimetre);
 
 // First vertex with a NaN or infinite coordinate and how many there are, as an error naming
 // `path`; nullopt when all are finite.

@@ -232,7 +232,7 @@ Result<LoadedMesh> readMesh(const fs::path& path, const MeshReadOptions& options
   return out;
 }
 
-Status writeMesh(const fs::path& path, const Mesh& mesh) {
+Status writeMesh(const fs::path& path, const Mesh& mesh, LengthUnit unit) {
   const std::optional<MeshFormat> format = meshFormatFromPath(path);
   if (!format || *format == MeshFormat::Gltf || *format == MeshFormat::Glb)
     return failAt(ErrorCode::UnsupportedFormat, path,
@@ -250,15 +250,15 @@ Status writeMesh(const fs::path& path, const Mesh& mesh) {
     return failAt(ErrorCode::InvalidArgument, path, e->message.substr(path.string().size() + 2));
   switch (*format) {
     case MeshFormat::Stl:
-      return writeFileAtomically(path, detail::binaryStlBytes(mesh));
+      return writeFileAtomically(path, detail::binaryStlBytes(mesh, unit));
     case MeshFormat::Ply:
-      return writeFileAtomically(path, detail::binaryPlyBytes(mesh));
+      return writeFileAtomically(path, detail::binaryPlyBytes(mesh, unit));
     case MeshFormat::Obj:
-      return writeFileAtomically(path, detail::objText(mesh));
+      return writeFileAtomically(path, detail::objText(mesh, unit));
     case MeshFormat::Off:
       return writeFileAtomically(path, detail::offText(mesh));
     case MeshFormat::ThreeMf:
-      return detail::write3mf(path, mesh);
+      return detail::write3mf(path, mesh, unit);
     case MeshFormat::Gltf:
     case MeshFormat::Glb:
       break;

@@ -55,11 +55,11 @@ std::optional<Error> faceIndexError(const std::filesystem::path& path, const Mes
   return std::nullopt;
 }
 
-std::string binaryStlBytes(const Mesh& mesh) {
+std::string binaryStlBytes(const Mesh& mesh, LengthUnit unit) {
   std::string out;
   out.reserve(84 + 50 * static_cast<size_t>(mesh.faceCount()));
   // The header must not start with "solid", or readers may take the file for ASCII STL.
-  std::string header = "exofit binary STL, units mm";
+  std::string header = fmt::format("exofit binary STL, units {}", unitName(unit));
   header.resize(80, '\0');
   out += header;
   appendLe(out, static_cast<uint32_t>(mesh.faceCount()));
@@ -77,13 +77,13 @@ std::string binaryStlBytes(const Mesh& mesh) {
   return out;
 }
 
-std::string binaryPlyBytes(const Mesh& mesh) {
+std::string binaryPlyBytes(const Mesh& mesh, LengthUnit unit) {
   const bool colored = hasColors(mesh);
   std::string out = fmt::format(
-      "ply\nformat binary_little_endian 1.0\ncomment exofit mesh, units mm\n"
+      "ply\nformat binary_little_endian 1.0\ncomment exofit mesh, units {}\n"
       "element vertex {}\nproperty float x\nproperty float y\nproperty float z\n{}"
       "element face {}\nproperty list uchar int vertex_indices\nend_header\n",
-      mesh.vertexCount(),
+      unitName(unit), mesh.vertexCount(),
       colored ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "",
       mesh.faceCount());
   out.reserve(out.size() + static_cast<size_t>(mesh.vertexCount()) * (colored ? 15 : 12) +
@@ -100,9 +100,9 @@ std::string binaryPlyBytes(const Mesh& mesh) {
   return out;
 }
 
-std::string objText(const Mesh& mesh) {
+std::string objText(const Mesh& mesh, LengthUnit unit) {
   const bool colored = hasColors(mesh);
-  std::string out = "# exofit mesh, units mm\n";
+  std::string out = fmt::format("# exofit mesh, units {}\n", unitName(unit));
   out.reserve(static_cast<size_t>(mesh.vertexCount()) * (colored ? 64 : 44) +
               static_cast<size_t>(mesh.faceCount()) * 24);
   auto it = std::back_inserter(out);

@@ -219,21 +219,38 @@ Result<ImportedMesh> read3mf(const fs::path& path) {
   return out;
 }
 
-Status write3mf(const fs::path& path, const Mesh& mesh) {
+Status write3mf(const fs::path& path, const Mesh& mesh, LengthUnit unit) {
   auto failed = [&](const std::string& why) {
     return fail(ErrorCode::OutputWriteFailed,
                 fmt::format("{}: cannot write 3MF (lib3mf: {})", path.string(), why));
   };
   Lib3mf model, object, item, writer;
   if (NMR::lib3mf_createmodel(model.out()) != LIB3MF_OK) return failed("cannot create a model");
-  NMR::lib3mf_model_setunit(model.get(), NMR::MODELUNIT_MILLIMETER);
+  // 3MF declares mm, cm and m (and inch, foot, micron) but no decimetre: dm goes out in mm.
+  double scale = 1.0;
+  DWORD modelUnit = NMR::MODELUNIT_MILLIMETER;
+  switch (unit) {
+    case LengthUnit::Millimetre:
+      break;
+    case LengthUnit::Centimetre:
+      modelUnit = NMR::MODELUNIT_CENTIMETER;
+      break;
+    case LengthUnit::Decimetre:
+      scale = 100.0;
+      break;
+    case LengthUnit::Metre:
+      modelUnit = NMR::MODELUNIT_METER;
+      break;
+  }
+  NMR::lib3mf_model_setunit(model.get(), modelUnit);
   if (NMR::lib3mf_model_addmeshobject(model.get(), object.out()) != LIB3MF_OK)
     return failed(lastError(model.get()));
   NMR::lib3mf_object_setnameutf8(object.get(), "exofit mesh");
   std::vector<NMR::MODELMESHVERTEX> vertices(static_cast<size_t>(mesh.vertexCount()));
   for (Eigen::Index v = 0; v < mesh.vertexCount(); ++v)
     for (int k = 0; k < 3; ++k)
-      vertices[static_cast<size_t>(v)].m_fPosition[k] = static_cast<float>(mesh.vertices(v, k));
+      vertices[static_cast<size_t>(v)].m_fPosition[k] =
+          static_cast<float>(scale * mesh.vertices(v, k));
   std::vector<NMR::MODELMESHTRIANGLE> triangles(static_cast<size_t>(mesh.faceCount()));
   for (Eigen::Index f = 0; f < mesh.faceCount(); ++f)
     for (int k = 0; k < 3; ++k)

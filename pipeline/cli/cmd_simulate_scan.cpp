@@ -117,7 +117,9 @@ int runSimulateScan(const SimulateScanOptions& o) {
   scan->truth.generator = fmt::format("exofit simulate-scan {}", pipeline::kVersion);
   scan->truth.provenance["body_file"] = std::filesystem::path(o.body).filename().string();
 
-  if (Status ok = io::writeMesh(o.out, mannequin::meshInUnit(scan->mesh, options->outputUnit)); !ok)
+  if (Status ok = io::writeMesh(o.out, mannequin::meshInUnit(scan->mesh, options->outputUnit),
+                                options->outputUnit);
+      !ok)
     return reportError(ok.error(), o.common);
   if (Status ok = io::writeTruth(o.truthOut, scan->truth); !ok) {
     std::error_code ignored;

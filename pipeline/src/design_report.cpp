@@ -8,6 +8,7 @@
 
 #include "design_stages.h"
 #include "exofit/core/angles.h"
+#include "exofit/core/transform.h"
 #include "exofit/io/file_hash.h"
 #include "exofit/io/landmarks_json.h"
 #include "exofit/io/mesh_io.h"
@@ -66,8 +67,7 @@ std::string confidenceWords(double c) {
 
 Mesh transformed(const Mesh& mesh, const Rigid3& targetFromSource) {
   Mesh out = mesh;
-  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
-    out.vertices.row(i) = (targetFromSource * mesh.vertices.row(i).transpose()).transpose();
+  out.vertices = transformPoints(targetFromSource, mesh.vertices);
   return out;
 }
 
@@ -423,6 +423,45 @@ Result<StageKey> reportKey(StageContext& c, const DesignResult& soFar) {
   return key;
 }
 
+namespace {
+
+// The headline figures of a design folder already read.
+DesignFigures figuresOf(const Folder& f) {
+  DesignFigures out;
+  if (f.landmarks) {
+    out.side = std::string(sideName(f.landmarks->result.frame.side));
+    out.landmarkStatus = std::string(detectionStatusName(f.landmarks->result.status));
+    out.landmarkConfidence = f.landmarks->result.overallConfidence;
+  }
+  if (f.params) {
+    const SubjectDimensions& d = f.params->dimensions;
+    out.d1Mm = d.d1Mm;
+    out.d2Mm = d.d2Mm;
+    out.d3Mm = d.d3Mm;
+    out.d4Mm = d.d4Mm;
+    out.tMm = d.tMm;
+  }
+  if (f.fit) {
+    out.humanVolumeM3 = f.fit->value("human", json::object()).value("volume_m3", 0.0);
+    const std::string selected = f.fit->value("selected_variant", "");
+    for (const json& d : f.fit->value("devices", json::array()))
+      if (d.value("variant", "") == selected) {
+        out.deviceVolumeM3 = d.value("volume_m3", 0.0);
+        out.intersectionM3 = d.value("intersection_m3", 0.0);
+        out.p0 = d.value("p0", 0.0);
+        out.p1 = d.value("p1", 0.0);
+      }
+  }
+  if (f.parts)
+    for (const json& p : f.parts->value("parts", json::array())) {
+      ++out.partCount;
+      if (!p.value("gate", json::object()).value("passed", false)) ++out.gateFailures;
+    }
+  return out;
+}
+
+}  // namespace
+
 Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
   const Folder f = readFolder(c.outDir);
   ReportDocument doc;
@@ -436,7 +475,7 @@ Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
   const StageRun* failed = nullptr;
   for (const StageRun& r : soFar.stages)
     if (r.outcome == StageOutcome::Failed) failed = &r;
-  const DesignFigures figures = readFigures(c.outDir);
+  const DesignFigures figures = figuresOf(f);
   if (failed) {
     doc.status = 3;
     doc.statusText =
@@ -488,39 +527,6 @@ Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
                                          doc.sections.size() + 1)};
 }
 
-DesignFigures readFigures(const fs::path& outDir) {
-  const Folder f = readFolder(outDir);
-  DesignFigures out;
-  if (f.landmarks) {
-    out.side = std::string(sideName(f.landmarks->result.frame.side));
-    out.landmarkStatus = std::string(detectionStatusName(f.landmarks->result.status));
-    out.landmarkConfidence = f.landmarks->result.overallConfidence;
-  }
-  if (f.params) {
-    const SubjectDimensions& d = f.params->dimensions;
-    out.d1Mm = d.d1Mm;
-    out.d2Mm = d.d2Mm;
-    out.d3Mm = d.d3Mm;
-    out.d4Mm = d.d4Mm;
-    out.tMm = d.tMm;
-  }
-  if (f.fit) {
-    out.humanVolumeM3 = f.fit->value("human", json::object()).value("volume_m3", 0.0);
-    const std::string selected = f.fit->value("selected_variant", "");
-    for (const json& d : f.fit->value("devices", json::array()))
-      if (d.value("variant", "") == selected) {
-        out.deviceVolumeM3 = d.value("volume_m3", 0.0);
-        out.intersectionM3 = d.value("intersection_m3", 0.0);
-        out.p0 = d.value("p0", 0.0);
-        out.p1 = d.value("p1", 0.0);
-      }
-  }
-  if (f.parts)
-    for (const json& p : f.parts->value("parts", json::array())) {
-      ++out.partCount;
-      if (!p.value("gate", json::object()).value("passed", false)) ++out.gateFailures;
-    }
-  return out;
-}
+DesignFigures readFigures(const fs::path& outDir) { return figuresOf(readFolder(outDir)); }
 
 }  // namespace exofit::pipeline::detail

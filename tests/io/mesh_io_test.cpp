@@ -413,6 +413,41 @@ TEST(WriteMesh, ThreeMfDeclaresMillimetresAndHoldsTheCoordinatesAnIndependentRea
             sphere.faceCount());
 }
 
+TEST(WriteMesh, MeshInMetresNamesMetresInEveryHeaderAndReadsBackInMillimetres) {
+  test::TempDir dir("exofit_io_write_metres");
+  const Mesh sphere = bodySphere();
+  Mesh metres = sphere;
+  metres.vertices /= 1000.0;
+  for (const std::string ext : {".stl", ".ply", ".obj", ".3mf", ".off"}) {
+    const fs::path path = dir / ("m" + ext);
+    ASSERT_TRUE(writeMesh(path, metres, LengthUnit::Metre)) << ext;
+    if (ext == ".3mf") {
+      EXPECT_NE(modelXml(path).find("unit=\"meter\""), std::string::npos);
+    } else if (ext != ".off") {  // OFF has no place for a comment
+      const std::string head = test::readBytes(path).substr(0, 80);
+      EXPECT_NE(head.find("units m"), std::string::npos) << ext << ": " << head;
+      EXPECT_EQ(head.find("units mm"), std::string::npos) << ext << ": " << head;
+    }
+    const auto loaded = readMesh(path);
+    ASSERT_TRUE(loaded) << ext << ": " << loaded.error().message;
+    EXPECT_EQ(loaded->units.unit, LengthUnit::Metre) << ext;
+    ASSERT_EQ(loaded->mesh.vertexCount(), sphere.vertexCount()) << ext;
+    EXPECT_LT(
+        (loaded->mesh.vertices.colwise().maxCoeff() - sphere.vertices.colwise().maxCoeff()).norm(),
+        0.05)
+        << ext;
+  }
+  // 3MF has no decimetre: those coordinates go out as millimetres.
+  Mesh decimetres = sphere;
+  decimetres.vertices /= 100.0;
+  ASSERT_TRUE(writeMesh(dir / "dm.3mf", decimetres, LengthUnit::Decimetre));
+  EXPECT_NE(modelXml(dir / "dm.3mf").find("unit=\"millimeter\""), std::string::npos);
+  const auto dm = readMesh(dir / "dm.3mf");
+  ASSERT_TRUE(dm) << dm.error().message;
+  EXPECT_LT((dm->mesh.vertices.colwise().maxCoeff() - sphere.vertices.colwise().maxCoeff()).norm(),
+            1e-3);
+}
+
 // ---- 3MF written by someone else ----------------------------------------------------------------
 
 void writeZip(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& files) {

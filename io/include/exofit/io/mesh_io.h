@@ -67,10 +67,13 @@ struct LoadedMesh {
 // IndexOutOfRange, TooFewElements, NonManifoldInput, UnitsUndetermined.
 Result<LoadedMesh> readMesh(const std::filesystem::path& path, const MeshReadOptions& options = {});
 
-// Writes `mesh` (mm) atomically in the format of the extension: binary STL, binary PLY (with
-// per-vertex colour when the mesh has it), OBJ, OFF or 3MF (unit millimetre).
+// Writes `mesh` atomically in the format of the extension: binary STL, binary PLY (with
+// per-vertex colour when the mesh has it), OBJ, OFF or 3MF. `unit` is the unit the coordinates
+// are in (exofit's own meshes are mm); it is named in the STL header, the PLY and OBJ comment
+// and declared as the 3MF model unit (3MF has no decimetre: such a mesh is written in mm).
 // Errors: UnsupportedFormat (other extensions, glTF), InvalidArgument (empty mesh, indices out of
 // range, non-finite coordinates), OutputWriteFailed.
-Status writeMesh(const std::filesystem::path& path, const Mesh& mesh);
+Status writeMesh(const std::filesystem::path& path, const Mesh& mesh,
+                 LengthUnit unit = LengthUnit::Millimetre);
 
 }  // namespace exofit::io
