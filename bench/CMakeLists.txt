@@ -42,10 +42,11 @@ find_package(fmt REQUIRED)
 add_executable(exofit_bench_landmarks landmarks_bench.cpp)
 target_link_libraries(exofit_bench_landmarks PRIVATE exofit::landmarks exofit::io)
 exofit_apply_warnings(exofit_bench_landmarks)
+find_package(Threads REQUIRED)
 add_executable(exofit_landmark_accuracy landmark_accuracy.cpp)
 target_link_libraries(exofit_landmark_accuracy PRIVATE exofit::landmarks exofit::io
                                                        exofit::mannequin nlohmann_json::nlohmann_json
-                                                       fmt::fmt)
+                                                       fmt::fmt Threads::Threads)
 exofit_apply_warnings(exofit_landmark_accuracy)
 
 # mannequin: MakeHuman bodies (skips without the shared data).

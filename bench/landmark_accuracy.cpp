@@ -1,34 +1,53 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Accuracy study of landmark detection (docs/accuracy.md): every body is detected after a random
-// rigid motion (and a unit change) with surface noise, under both readings of the P4 rule, and
-// the errors against truth are summarised per landmark, joint centre, axis and segment length.
+// rigid motion (and a unit change) with surface noise, under each reading of the P4 rule and each
+// set of landmark rules, and the errors against truth are summarised per landmark, joint centre,
+// axis, segment length, t and back plate, for every noise level and over all of them.
 //
-//   exofit_landmark_accuracy [--makehuman DIR] [--pair SCAN TRUTH.json]... [--transforms N]
-//                            [--noise SIGMA_MM,...] [--seed N] [--simulate] [--spacing MM]
-//                            [--verbose] [--readings vertical,midpoint]
+//   exofit_landmark_accuracy [--makehuman DIR] [--pair SCAN TRUTH.json]...
+//                            [--mannequins N [--resolution MM] [--first I]]
+//                            [--transforms N] [--noise SIGMA_MM,...]
+//                            [--sweep-noise SIGMA_MM,... [--sweep-bodies K]] [--seed N]
+//                            [--simulate] [--spacing MM] [--threads N] [--verbose]
+//                            [--records FILE.jsonl] [--summarize FILE.jsonl]...
+//                            [--readings vertical,midpoint] [--rules spec,candidate,GH/ELBOW/WRIST]
 //                            [--gh deltoid_midpoint|humerus_axis] [--elbow fold_line|axes_crossing]
 //                            [--wrist section_centroid|forearm_axis] [--debug DIR]
 //
 // Bodies: the MakeHuman posed samples (DIR/NAME.ply + NAME.json, truth = the rig's joints; P1 is
-// compared with SC_skin_anterior and SC in the coronal plane only, see the data's SOURCE.md) and
-// exofit truth files (exofit mannequin / simulate-scan).
+// compared with SC_skin_anterior and SC in the coronal plane only, see the data's SOURCE.md),
+// exofit truth files (exofit mannequin / simulate-scan), and with --mannequins N the virtual
+// subjects of part (a), built in memory by the mannequin library (what `exofit mannequin` runs):
+// subject i has preset i mod 6, the side alternating (balanced within every preset), a pose drawn
+// uniformly in the protocol range (abduction 30–40°, elbow 80–100°, internal rotation 0–20°) and
+// the mannequin's shape variation seeded with i + 1. Nothing is written to disk.
 // Scans: with --simulate each run is a scan made by the scan simulator (exofit simulate-scan's
-// library: ray casting, TSDF fusion, holes, correlated depth noise σ, a random rigid frame, the
-// head cropped on every other run) and handed to the landmark stage in metres on every other run
-// (the unit then inferred); without it, the body mesh itself after a random rigid motion with
-// per-vertex noise along the normals.
+// library: ray casting, TSDF fusion, holes, correlated depth noise σ, a random rigid frame; the
+// head cropped on odd-numbered scans) and handed to the landmark stage in metres on scans 2 and 3
+// of every 4 (the unit then inferred); without it, the body mesh itself after a random rigid
+// motion with per-vertex noise along the normals. Every scan is detected under every rule set
+// and P4 reading (the same scan for all of them).
+// --noise levels are run on every body, --sweep-noise levels on the first --sweep-bodies bodies.
+// --records appends every run (errors and the signed per-run line) to a JSON-lines file;
+// --summarize prints the tables of such files, so a long study can run in pieces (--first).
+// --threads runs bodies in parallel; the scans and results do not depend on it.
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <string>
+#include <thread>
+#include <tuple>
 #include <vector>
 
 #include "exofit/core/transform.h"
@@ -36,6 +55,8 @@
 #include "exofit/io/truth_json.h"
 #include "exofit/landmarks/detect_landmarks.h"
 #include "exofit/landmarks/landmark_stage.h"
+#include "exofit/mannequin/anthropometry.h"
+#include "exofit/mannequin/mannequin.h"
 #include "exofit/mannequin/scan_simulator.h"
 
 namespace {
@@ -51,12 +72,14 @@ struct Truth {
   Side side = Side::Left;
   std::map<std::string, Eigen::Vector3d> points;  // GH, elbow, wrist, SC, P1 (skin), …
   std::map<std::string, Eigen::Vector3d> axes;    // A3, A5 directions
+  std::optional<double> tMm;                      // upper-arm half-thickness (mannequins)
   SubjectTruth truth;                             // for the scan simulator (joints, frame, side)
 };
 
 // The truth after the body moved by `newFromOld` (mm).
 Truth moved(const Truth& b, const Rigid3& newFromOld) {
   Truth t = b;
+  t.mesh = Mesh{};
   t.bodyFromMesh = b.bodyFromMesh * newFromOld.linear().transpose();
   for (auto& [name, p] : t.points) p = newFromOld * p;
   for (auto& [name, d] : t.axes) d = newFromOld.linear() * d;
@@ -108,6 +131,32 @@ std::vector<Truth> makehumanBodies(const fs::path& dir) {
   return out;
 }
 
+// A body with an exofit truth (mannequin, simulated scan): joints, landmarks, axes, t, back plate.
+Truth fromSubjectTruth(std::string name, Mesh mesh, const SubjectTruth& truth) {
+  Truth t;
+  t.name = std::move(name);
+  t.mesh = std::move(mesh);
+  t.bodyFromMesh = truth.bodyFromMesh.linear();
+  t.side = truth.side;
+  t.truth = truth;
+  t.points["GH"] = truth.joints.ghMm;
+  t.points["elbow"] = truth.joints.elbowMm;
+  t.points["wrist"] = truth.joints.wristMm;
+  t.points["SC"] = truth.joints.scMm;
+  for (const auto& [id, p] : truth.landmarksMm) t.points[std::string(landmarkName(id))] = p;
+  if (const auto bp = truth.pointsMm.find("back_plate"); bp != truth.pointsMm.end())
+    t.points["back plate"] = bp->second;
+  if (truth.axes) {
+    t.axes["A1"] = truth.axes->a1.direction;
+    t.axes["A2"] = truth.axes->a2.direction;
+    t.axes["A3"] = truth.axes->a3.direction;
+    t.axes["A4"] = truth.axes->a4.direction;
+    t.axes["A5"] = truth.axes->a5.direction;
+  }
+  if (truth.dimensions) t.tMm = truth.dimensions->tMm;
+  return t;
+}
+
 std::optional<Truth> exofitBody(const fs::path& scan, const fs::path& truthPath) {
   auto truth = io::readTruth(truthPath);
   io::MeshReadOptions read;
@@ -115,25 +164,27 @@ std::optional<Truth> exofitBody(const fs::path& scan, const fs::path& truthPath)
   read.requireManifold = false;
   auto loaded = io::readMesh(scan, read);
   if (!truth || !loaded) return std::nullopt;
-  Truth t;
-  t.name = scan.stem().string();
-  t.mesh = loaded->mesh;
-  t.bodyFromMesh = truth->bodyFromMesh.linear();
-  t.side = truth->side;
-  t.truth = *truth;
-  t.points["GH"] = truth->joints.ghMm;
-  t.points["elbow"] = truth->joints.elbowMm;
-  t.points["wrist"] = truth->joints.wristMm;
-  t.points["SC"] = truth->joints.scMm;
-  for (const auto& [id, p] : truth->landmarksMm) t.points[std::string(landmarkName(id))] = p;
-  if (truth->axes) {
-    t.axes["A1"] = truth->axes->a1.direction;
-    t.axes["A2"] = truth->axes->a2.direction;
-    t.axes["A3"] = truth->axes->a3.direction;
-    t.axes["A4"] = truth->axes->a4.direction;
-    t.axes["A5"] = truth->axes->a5.direction;
-  }
-  return t;
+  return fromSubjectTruth(scan.stem().string(), loaded->mesh, *truth);
+}
+
+// What virtual subject i of part (a) is: preset, side, pose and shape seed.
+mannequin::MannequinOptions virtualSubject(int i, unsigned seed, double resolutionMm) {
+  const auto presets = mannequin::presets();
+  const auto& preset = presets[static_cast<std::size_t>(i) % presets.size()];
+  mannequin::MannequinOptions o;
+  o.body = *mannequin::presetAnthropometry(preset.name);
+  o.side = ((i + i / static_cast<int>(presets.size())) % 2 == 0) ? Side::Right : Side::Left;
+  std::mt19937_64 g(seed * 7919u + static_cast<unsigned>(i));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  o.pose.abductionRad = (30.0 + 10.0 * u(g)) * kDeg;
+  o.pose.elbowFlexionRad = (80.0 + 20.0 * u(g)) * kDeg;
+  o.pose.internalRotationRad = (20.0 * u(g)) * kDeg;
+  o.resolutionMm = resolutionMm;
+  o.seed = static_cast<std::uint64_t>(i) + 1u;
+  o.subjectId = fmt::format("v{:02d}_{}_{}_{:.0f}_{:.0f}_{:.0f}", i, preset.name,
+                            o.side == Side::Right ? "R" : "L", o.pose.abductionRad / kDeg,
+                            o.pose.elbowFlexionRad / kDeg, o.pose.internalRotationRad / kDeg);
+  return o;
 }
 
 // Each vertex moved along its normal by N(0, σ) (a stand-in for scanner depth noise).
@@ -146,11 +197,6 @@ Mesh withNoise(const Mesh& m, double sigma, std::mt19937& g) {
   return out;
 }
 
-struct Stats {
-  std::vector<double> v;
-  int failures = 0;
-};
-
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::ranges::sort(v);
@@ -160,46 +206,441 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
+// One set of landmark rules (P4′, P11, P8).
+struct RuleSet {
+  GhRule gh = GhRule::DeltoidMidpoint;
+  ElbowRule elbow = ElbowRule::FoldLine;
+  WristRule wrist = WristRule::SectionCentroid;
+};
+
+std::string ruleSetName(const RuleSet& r) {
+  return fmt::format("{}/{}/{}", ghRuleName(r.gh), elbowRuleName(r.elbow), wristRuleName(r.wrist));
+}
+
+// "spec", "candidate" or GH/ELBOW/WRIST rule names.
+std::optional<RuleSet> parseRuleSet(const std::string& text) {
+  if (text == "spec") return RuleSet{};
+  if (text == "candidate")
+    return RuleSet{GhRule::HumerusAxis, ElbowRule::AxesCrossing, WristRule::ForearmAxis};
+  const std::size_t a = text.find('/');
+  const std::size_t b = a == std::string::npos ? a : text.find('/', a + 1);
+  if (b == std::string::npos) return std::nullopt;
+  const auto gh = parseGhRule(text.substr(0, a));
+  const auto elbow = parseElbowRule(text.substr(a + 1, b - a - 1));
+  const auto wrist = parseWristRule(text.substr(b + 1));
+  if (!gh || !elbow || !wrist) return std::nullopt;
+  return RuleSet{*gh, *elbow, *wrist};
+}
+
+// The outcome of one detection (one scan, one rule set, one P4 reading).
+struct RunRecord {
+  std::string rules;    // rule-set name, GH/ELBOW/WRIST
+  std::string reading;  // P4 reading
+  double sigma = 0.0;
+  bool failed = false;
+  bool wrongSide = false;
+  std::map<std::string, double> err;        // unsigned errors, mm or degrees
+  std::map<std::string, double> signedSeg;  // d1, d3, d4, t: detected − truth, mm
+  std::string line;                         // the signed per-run line (--verbose) or the error
+};
+
+struct Config {
+  RuleSet rules;
+  P4Reading reading = P4Reading::Vertical;
+};
+
+struct StudyOptions {
+  std::vector<Config> configs;
+  std::vector<double> noise{0.0, 1.0, 2.0};
+  std::vector<double> sweepNoise;
+  int sweepBodies = 1 << 30;
+  int transforms = 3;
+  unsigned seed = 1;
+  bool simulate = false;
+  double spacing = 2.0;
+  fs::path debugDir;
+};
+
+// Where a body comes from: loaded already, or virtual subject i built on demand.
+struct BodySource {
+  std::optional<Truth> loaded;
+  std::optional<mannequin::MannequinOptions> mannequin;
+  int index = 0;  // sets the scan seeds and sweep membership: the subject number for mannequins
+};
+
+// One detection's errors against truth `b` (scan frame, mm).
+void score(const LandmarkResult& r, const Truth& b, RunRecord& rec) {
+  auto& err = rec.err;
+  const auto point = [&](const std::string& name, const Eigen::Vector3d& p) {
+    if (b.points.contains(name)) err[name] = (p - b.points.at(name)).norm();
+  };
+  point("GH", r.joints.ghMm);
+  point("elbow", r.joints.elbowMm);
+  point("wrist", r.joints.wristMm);
+  for (const auto& [id, l] : r.landmarks) point(std::string(landmarkName(id)), l.positionMm);
+  // SC in the coronal plane (the rig SC lies deep; the depth along A1 does not matter).
+  const Eigen::Vector3d dsc = b.bodyFromMesh * (r.joints.scMm - b.points.at("SC"));
+  err["SC (coronal)"] = std::hypot(dsc.x(), dsc.z());
+  const auto axis = [&](const std::string& name, const Eigen::Vector3d& d) {
+    if (b.axes.contains(name)) err[name + " (deg)"] = angleBetweenLines(d, b.axes.at(name)) / kDeg;
+  };
+  axis("A1", r.axes.a1.direction);
+  axis("A2", r.axes.a2.direction);
+  axis("A3", r.axes.a3.direction);
+  axis("A4", r.axes.a4.direction);
+  axis("A5", r.axes.a5.direction);
+  const auto coronal = [&](const Eigen::Vector3d& v) {
+    const Eigen::Vector3d w = b.bodyFromMesh * v;
+    return std::hypot(w.x(), w.z());
+  };
+  rec.signedSeg["d1"] =
+      coronal(r.joints.ghMm - r.joints.scMm) - coronal(b.points.at("GH") - b.points.at("SC"));
+  rec.signedSeg["d3"] =
+      (r.joints.elbowMm - r.joints.ghMm).norm() - (b.points.at("elbow") - b.points.at("GH")).norm();
+  rec.signedSeg["d4"] = (r.joints.wristMm - r.joints.elbowMm).norm() -
+                        (b.points.at("wrist") - b.points.at("elbow")).norm();
+  if (r.parameterMeasures) {
+    if (b.tMm) rec.signedSeg["t"] = r.parameterMeasures->upperArmHalfThicknessMm - *b.tMm;
+    if (b.points.contains("back plate")) {
+      const Eigen::Vector3d d = r.parameterMeasures->backPlateMm - b.points.at("back plate");
+      err["back plate"] = d.norm();
+      rec.signedSeg["back plate y (anterior)"] = (b.bodyFromMesh * d).y();
+    }
+  }
+}
+
+// Every scan of one body under every configuration.
+std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
+                               const std::vector<Config>& configs, std::string& progressName) {
+  std::vector<RunRecord> out;
+  Truth body;
+  if (src.loaded) {
+    body = *src.loaded;
+  } else {
+    auto made = mannequin::makeMannequin(*src.mannequin);
+    if (!made) {
+      RunRecord rec;
+      rec.failed = true;
+      rec.sigma = so.noise.empty() ? 0.0 : so.noise.front();
+      rec.line =
+          fmt::format("{}: mannequin failed: {}", src.mannequin->subjectId, made.error().message);
+      for (const Config& c : configs) {
+        rec.rules = ruleSetName(c.rules);
+        rec.reading = p4ReadingName(c.reading);
+        out.push_back(rec);
+      }
+      return out;
+    }
+    body = fromSubjectTruth(src.mannequin->subjectId, std::move(made->mesh), made->truth);
+  }
+  progressName = body.name;
+  std::vector<double> levels = so.noise;
+  if (src.index < so.sweepBodies)
+    levels.insert(levels.end(), so.sweepNoise.begin(), so.sweepNoise.end());
+  // Scan numbers depend on the body's index only, so a run split with --first gives the same scans.
+  int scanIndex =
+      src.index * so.transforms * static_cast<int>(so.noise.size() + so.sweepNoise.size());
+  for (double sigma : levels)
+    for (int t = 0; t < so.transforms; ++t, ++scanIndex) {
+      Mesh scan;
+      Truth b;
+      const bool cropped = scanIndex % 2 == 1;
+      const bool inMetres = so.simulate && (scanIndex / 2) % 2 == 1;
+      std::string failure;
+      if (so.simulate) {
+        mannequin::ScanSimulatorOptions sim;
+        sim.noiseMm = sigma;
+        sim.spacingMm = so.spacing;
+        sim.seed = so.seed * 1000u + static_cast<unsigned>(scanIndex);
+        if (cropped) sim.crop = {mannequin::CropRegion::Head};
+        const auto simulated = mannequin::simulateScan(body.mesh, body.truth, sim);
+        if (!simulated) {
+          failure = "scan simulation failed: " + simulated.error().message;
+        } else {
+          scan = simulated->mesh;
+          b = moved(body, simulated->scanFromInput);
+        }
+      } else {
+        std::mt19937 g(so.seed * 1000u + static_cast<unsigned>(scanIndex));
+        std::normal_distribution<double> n;
+        Eigen::Quaterniond q(n(g), n(g), n(g), n(g));
+        q.normalize();
+        const Rigid3 motion =
+            makeRigid(q.toRotationMatrix(), Eigen::Vector3d(n(g), n(g), n(g)) * 700.0);
+        scan = transformMesh(motion, withNoise(body.mesh, sigma, g));
+        b = moved(body, motion);
+      }
+      if (inMetres) scan.vertices /= 1000.0;
+      const std::string tag = fmt::format("{} σ={:.1f} #{}{}{}", body.name, sigma, scanIndex,
+                                          inMetres ? " [m]" : "", cropped ? " [head cropped]" : "");
+      for (std::size_t c = 0; c < configs.size(); ++c) {
+        RunRecord rec;
+        const Config& cfg = configs[c];
+        rec.rules = ruleSetName(cfg.rules);
+        rec.reading = p4ReadingName(cfg.reading);
+        rec.sigma = sigma;
+        const std::string cfgName =
+            fmt::format("{} {}", ruleSetName(cfg.rules), p4ReadingName(cfg.reading));
+        if (!failure.empty()) {
+          rec.failed = true;
+          rec.line = fmt::format("{} ({}): {}", tag, cfgName, failure);
+          out.push_back(std::move(rec));
+          continue;
+        }
+        landmarks::LandmarkStageOptions options;
+        options.detection.gh = cfg.rules.gh;
+        options.detection.elbow = cfg.rules.elbow;
+        options.detection.wrist = cfg.rules.wrist;
+        options.detection.p4 = cfg.reading;
+        if (!so.debugDir.empty()) {
+          options.pictures = landmarks::DebugPictures::Files;
+          options.debugDir =
+              so.debugDir / fmt::format("{}_{}_{}", b.name, scanIndex, p4ReadingName(cfg.reading));
+        }
+        const auto found = landmarks::runLandmarkStage(scan, options);
+        if (!found) {
+          rec.failed = true;
+          rec.line = fmt::format("{} ({}): FAILED {}", tag, cfgName, found.error().message);
+          out.push_back(std::move(rec));
+          continue;
+        }
+        const LandmarkResult& r = found->result;
+        rec.wrongSide = r.frame.side != b.side;
+        score(r, b, rec);
+        // Signed errors: GH in the body frame (x = subject's right, y anterior, z up), elbow and
+        // wrist in the arm's frame: u along GH → elbow, v toward the forearm in the shoulder
+        // rotation plane, n along the elbow axis.
+        const Eigen::Vector3d u = (b.points.at("elbow") - b.points.at("GH")).normalized();
+        const Eigen::Vector3d n = u.cross(b.points.at("wrist") - b.points.at("elbow")).normalized();
+        const Eigen::Vector3d v = n.cross(u);
+        const auto arm = [&](const Eigen::Vector3d& e) {
+          return fmt::format("({:+.1f} {:+.1f} {:+.1f})", e.dot(u), e.dot(v), e.dot(n));
+        };
+        const Eigen::Vector3d eg = r.joints.ghMm - b.points.at("GH"),
+                              ee = r.joints.elbowMm - b.points.at("elbow"),
+                              ew = r.joints.wristMm - b.points.at("wrist");
+        const Eigen::Vector3d egBody = b.bodyFromMesh * eg;
+        rec.line = fmt::format(
+            "{} ({}){}: GH {:.1f} body(x y z)=({:+.1f} {:+.1f} {:+.1f}) | elbow {:.1f} arm(u v "
+            "n)={} | wrist {:.1f} arm={} | A3 {:.1f}°",
+            tag, cfgName, rec.wrongSide ? " WRONG SIDE" : "", eg.norm(), egBody.x(), egBody.y(),
+            egBody.z(), ee.norm(), arm(ee), ew.norm(), arm(ew),
+            rec.err.contains("A3 (deg)") ? rec.err.at("A3 (deg)") : NAN);
+        out.push_back(std::move(rec));
+      }
+    }
+  return out;
+}
+
+void printTables(const std::vector<const RunRecord*>& recs, const std::string& title,
+                 const std::string& what) {
+  std::map<std::string, std::vector<double>> err, seg;
+  int failures = 0, wrongSide = 0;
+  for (const RunRecord* r : recs) {
+    if (r->failed) {
+      ++failures;
+      continue;
+    }
+    if (r->wrongSide) ++wrongSide;
+    for (const auto& [k, v] : r->err) err[k].push_back(v);
+    for (const auto& [k, v] : r->signedSeg) seg[k].push_back(v);
+  }
+  std::printf("\n### %s\n\n%s: %zu runs; %d failed (%.1f %%); side wrong %d times\n\n",
+              title.c_str(), what.c_str(), recs.size(), failures,
+              100.0 * failures / std::max<std::size_t>(recs.size(), 1), wrongSide);
+  std::printf("| quantity | n | median | p95 | max |\n|---|---|---|---|---|\n");
+  for (const auto& [name, v] : err)
+    std::printf("| %s | %zu | %.1f | %.1f | %.1f |\n", name.c_str(), v.size(), quantile(v, 0.5),
+                quantile(v, 0.95), quantile(v, 1.0));
+  std::printf(
+      "\n| signed error (detected − truth) | n | mean mm | 95 %% CI of the mean | inside ±5 mm "
+      "(ISO 20685-1) |\n|---|---|---|---|---|\n");
+  for (const auto& [name, v] : seg) {
+    double mean = 0, var = 0;
+    for (double x : v) mean += x;
+    mean /= std::max<std::size_t>(v.size(), 1);
+    for (double x : v) var += (x - mean) * (x - mean);
+    const double sd = v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0;
+    const double half = 1.96 * sd / std::sqrt(std::max<std::size_t>(v.size(), 1));
+    std::printf("| %s | %zu | %+.1f | [%+.1f, %+.1f] | %s |\n", name.c_str(), v.size(), mean,
+                mean - half, mean + half,
+                (mean - half >= -5.0 && mean + half <= 5.0) ? "yes" : "no");
+  }
+}
+
+// One line per configuration and noise level: the figures the targets name.
+void printSweep(const std::vector<RunRecord>& all) {
+  std::vector<std::pair<std::string, std::string>> configs;
+  std::vector<double> levels;
+  for (const RunRecord& r : all) {
+    if (std::ranges::find(configs, std::pair{r.rules, r.reading}) == configs.end())
+      configs.emplace_back(r.rules, r.reading);
+    if (std::ranges::find(levels, r.sigma) == levels.end()) levels.push_back(r.sigma);
+  }
+  std::ranges::sort(levels);
+  std::printf(
+      "\n### By noise level\n\n| rules | P4 | σ mm | runs | failed | side wrong | GH median / "
+      "p95 | elbow median / p95 | wrist median / p95 | A3 median ° |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [rules, reading] : configs)
+    for (double sigma : levels) {
+      std::map<std::string, std::vector<double>> err;
+      int runs = 0, failed = 0, wrong = 0;
+      for (const RunRecord& r : all) {
+        if (r.rules != rules || r.reading != reading || r.sigma != sigma) continue;
+        ++runs;
+        if (r.failed) {
+          ++failed;
+          continue;
+        }
+        if (r.wrongSide) ++wrong;
+        for (const auto& [k, v] : r.err) err[k].push_back(v);
+      }
+      if (runs == 0) continue;
+      const auto mp = [&](const std::string& k) {
+        return fmt::format("{:.1f} / {:.1f}", quantile(err[k], 0.5), quantile(err[k], 0.95));
+      };
+      std::printf("| %s | %s | %.1f | %d | %d | %d | %s | %s | %s | %.1f |\n", rules.c_str(),
+                  reading.c_str(), sigma, runs, failed, wrong, mp("GH").c_str(),
+                  mp("elbow").c_str(), mp("wrist").c_str(), quantile(err["A3 (deg)"], 0.5));
+    }
+}
+
+// Every table: per configuration, per noise level and over all levels, then the sweep.
+void printAll(const std::vector<RunRecord>& all, const std::string& what) {
+  std::vector<std::pair<std::string, std::string>> configs;
+  std::vector<double> levels;
+  for (const RunRecord& r : all) {
+    if (std::ranges::find(configs, std::pair{r.rules, r.reading}) == configs.end())
+      configs.emplace_back(r.rules, r.reading);
+    if (std::ranges::find(levels, r.sigma) == levels.end()) levels.push_back(r.sigma);
+  }
+  std::ranges::sort(levels);
+  for (const auto& [rules, reading] : configs) {
+    const std::string cfg = fmt::format("rules {}, P4 reading {}", rules, reading);
+    for (double sigma : levels) {
+      std::vector<const RunRecord*> recs;
+      for (const RunRecord& r : all)
+        if (r.rules == rules && r.reading == reading && r.sigma == sigma) recs.push_back(&r);
+      if (!recs.empty()) printTables(recs, fmt::format("{}; σ = {:.1f} mm", cfg, sigma), what);
+    }
+    if (levels.size() > 1) {
+      std::vector<const RunRecord*> recs;
+      for (const RunRecord& r : all)
+        if (r.rules == rules && r.reading == reading) recs.push_back(&r);
+      printTables(recs, fmt::format("{}; all noise levels", cfg), what);
+    }
+  }
+  printSweep(all);
+}
+
+nlohmann::json recordJson(const RunRecord& r) {
+  return {{"rules", r.rules},          {"reading", r.reading},
+          {"sigma", r.sigma},          {"failed", r.failed},
+          {"wrong_side", r.wrongSide}, {"err", r.err},
+          {"signed", r.signedSeg},     {"line", r.line}};
+}
+
+RunRecord recordFrom(const nlohmann::json& j) {
+  RunRecord r;
+  r.rules = j.at("rules").get<std::string>();
+  r.reading = j.at("reading").get<std::string>();
+  r.sigma = j.at("sigma").get<double>();
+  r.failed = j.at("failed").get<bool>();
+  r.wrongSide = j.at("wrong_side").get<bool>();
+  r.err = j.at("err").get<std::map<std::string, double>>();
+  r.signedSeg = j.at("signed").get<std::map<std::string, double>>();
+  r.line = j.at("line").get<std::string>();
+  return r;
+}
+
+std::vector<double> parseList(const std::string& s) {
+  std::vector<double> out;
+  for (std::size_t p = 0; p < s.size();) {
+    const std::size_t q = s.find(',', p);
+    out.push_back(std::stod(s.substr(p, q - p)));
+    p = q == std::string::npos ? s.size() : q + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  for (std::size_t p = 0; p < s.size();) {
+    const std::size_t q = s.find(',', p);
+    out.push_back(s.substr(p, q - p));
+    p = q == std::string::npos ? s.size() : q + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<Truth> bodies;
-  int transforms = 3;
-  unsigned seed = 1;
-  std::vector<double> noise{0.0, 1.0, 2.0};
-  bool simulate = false, verbose = false;
-  double spacing = 2.0;
+  std::vector<BodySource> bodies;
+  StudyOptions so;
+  bool verbose = false;
+  fs::path recordsPath;                  // every run appended as one JSON line
+  std::vector<fs::path> summarizePaths;  // print the tables of earlier --records files
+  int mannequins = 0, first = 0, threads = 1;
+  double resolution = 2.0;
   std::vector<P4Reading> readings{P4Reading::Vertical, P4Reading::Midpoint};
-  LandmarkOptions base;
-  fs::path debugDir;  // the debug pictures of every run, DIR/<body>_<run>_<reading>/
+  RuleSet base;
+  std::vector<RuleSet> ruleSets;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k == "--makehuman" && i + 1 < argc) {
-      auto more = makehumanBodies(argv[++i]);
-      for (auto& b : more) bodies.push_back(std::move(b));
+      for (auto& b : makehumanBodies(argv[++i]))
+        bodies.push_back({std::move(b), std::nullopt, static_cast<int>(bodies.size())});
     } else if (k == "--pair" && i + 2 < argc) {
-      if (auto b = exofitBody(argv[i + 1], argv[i + 2])) bodies.push_back(std::move(*b));
+      if (auto b = exofitBody(argv[i + 1], argv[i + 2])) {
+        bodies.push_back({std::move(*b), std::nullopt, static_cast<int>(bodies.size())});
+      } else {
+        std::fprintf(stderr, "--pair %s %s: cannot read the scan or its truth\n", argv[i + 1],
+                     argv[i + 2]);
+        return 3;
+      }
       i += 2;
+    } else if (k == "--mannequins" && i + 1 < argc) {
+      mannequins = std::atoi(argv[++i]);
+    } else if (k == "--records" && i + 1 < argc) {
+      recordsPath = argv[++i];
+    } else if (k == "--summarize" && i + 1 < argc) {
+      summarizePaths.emplace_back(argv[++i]);
+    } else if (k == "--first" && i + 1 < argc) {
+      first = std::atoi(argv[++i]);
+    } else if (k == "--resolution" && i + 1 < argc) {
+      resolution = std::atof(argv[++i]);
+    } else if (k == "--threads" && i + 1 < argc) {
+      threads = std::max(1, std::atoi(argv[++i]));
     } else if (k == "--transforms" && i + 1 < argc) {
-      transforms = std::atoi(argv[++i]);
+      so.transforms = std::atoi(argv[++i]);
     } else if (k == "--simulate") {
-      simulate = true;
+      so.simulate = true;
     } else if (k == "--verbose") {
       verbose = true;
     } else if (k == "--spacing" && i + 1 < argc) {
-      spacing = std::atof(argv[++i]);
+      so.spacing = std::atof(argv[++i]);
     } else if (k == "--readings" && i + 1 < argc) {
       readings.clear();
-      const std::string list = argv[++i];
-      for (std::size_t p = 0; p < list.size();) {
-        const std::size_t q = list.find(',', p);
-        const auto r = parseP4Reading(list.substr(p, q - p));
+      for (const std::string& s : splitCommas(argv[++i])) {
+        const auto r = parseP4Reading(s);
         if (!r) {
           std::fprintf(stderr, "--readings: vertical or midpoint\n");
           return 2;
         }
         readings.push_back(*r);
-        p = q == std::string::npos ? list.size() : q + 1;
+      }
+    } else if (k == "--rules" && i + 1 < argc) {
+      for (const std::string& s : splitCommas(argv[++i])) {
+        const auto r = parseRuleSet(s);
+        if (!r) {
+          std::fprintf(stderr,
+                       "--rules: spec, candidate or GH/ELBOW/WRIST rule names, e.g. "
+                       "humerus_axis/axes_crossing/section_centroid\n");
+          return 2;
+        }
+        ruleSets.push_back(*r);
       }
     } else if (k == "--gh" && i + 1 < argc) {
       const auto r = parseGhRule(argv[++i]);
@@ -223,174 +664,88 @@ int main(int argc, char** argv) {
       }
       base.wrist = *r;
     } else if (k == "--debug" && i + 1 < argc) {
-      debugDir = argv[++i];
+      so.debugDir = argv[++i];
     } else if (k == "--seed" && i + 1 < argc) {
-      seed = static_cast<unsigned>(std::atoi(argv[++i]));
+      so.seed = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (k == "--noise" && i + 1 < argc) {
-      noise.clear();
-      std::string s = argv[++i];
-      for (std::size_t p = 0; p < s.size();) {
-        const std::size_t q = s.find(',', p);
-        noise.push_back(std::stod(s.substr(p, q - p)));
-        p = q == std::string::npos ? s.size() : q + 1;
-      }
+      so.noise = parseList(argv[++i]);
+    } else if (k == "--sweep-noise" && i + 1 < argc) {
+      so.sweepNoise = parseList(argv[++i]);
+    } else if (k == "--sweep-bodies" && i + 1 < argc) {
+      so.sweepBodies = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr, "unknown or incomplete option %s\n", k.c_str());
       return 2;
     }
   }
-  if (bodies.empty()) {
-    std::fprintf(stderr, "no bodies (give --makehuman DIR or --pair SCAN TRUTH)\n");
+  if (!(resolution >= mannequin::kMinResolutionMm && resolution <= mannequin::kMaxResolutionMm)) {
+    std::fprintf(stderr, "--resolution: 0.5–3 mm\n");
     return 2;
   }
-  struct Tally {
-    std::map<std::string, Stats> err;
-    std::map<std::string, std::vector<double>> signedSeg;
-    int runs = 0, failures = 0, wrongSide = 0;
-  };
-  std::map<P4Reading, Tally> tallies;
-  std::mt19937 g(seed);
-  int scanIndex = 0;
-  for (const Truth& body : bodies)
-    for (double sigma : noise)
-      for (int t = 0; t < transforms; ++t, ++scanIndex) {
-        Mesh scan;
-        Truth b;
-        bool inMetres = false;
-        if (simulate) {
-          mannequin::ScanSimulatorOptions so;
-          so.noiseMm = sigma;
-          so.spacingMm = spacing;
-          so.seed = seed * 1000u + static_cast<unsigned>(scanIndex);
-          if (scanIndex % 2 == 1) so.crop = {mannequin::CropRegion::Head};
-          const auto simulated = mannequin::simulateScan(body.mesh, body.truth, so);
-          if (!simulated) {
-            std::fprintf(stderr, "%s σ=%.1f #%d: scan simulation failed: %s\n", body.name.c_str(),
-                         sigma, t, simulated.error().message.c_str());
-            continue;
-          }
-          scan = simulated->mesh;
-          b = moved(body, simulated->scanFromInput);
-          inMetres = scanIndex % 2 == 1;
-        } else {
-          std::normal_distribution<double> n;
-          Eigen::Quaterniond q(n(g), n(g), n(g), n(g));
-          q.normalize();
-          const Rigid3 motion =
-              makeRigid(q.toRotationMatrix(), Eigen::Vector3d(n(g), n(g), n(g)) * 700.0);
-          scan = transformMesh(motion, withNoise(body.mesh, sigma, g));
-          b = moved(body, motion);
-        }
-        if (inMetres) scan.vertices /= 1000.0;
-        for (const P4Reading reading : readings) {
-          Tally& tally = tallies[reading];
-          auto& err = tally.err;
-          auto& signedSeg = tally.signedSeg;
-          ++tally.runs;
-          landmarks::LandmarkStageOptions options;
-          options.detection = base;
-          options.detection.p4 = reading;
-          if (!debugDir.empty()) {
-            options.pictures = landmarks::DebugPictures::Files;
-            options.debugDir =
-                debugDir / fmt::format("{}_{}_{}", b.name, scanIndex, p4ReadingName(reading));
-          }
-          const auto found = landmarks::runLandmarkStage(scan, options);
-          if (!found) {
-            ++tally.failures;
-            std::fprintf(stderr, "%s σ=%.1f #%d (%s): %s\n", b.name.c_str(), sigma, t,
-                         std::string(p4ReadingName(reading)).c_str(),
-                         found.error().message.c_str());
-            continue;
-          }
-          const LandmarkResult& r = found->result;
-          if (r.frame.side != b.side) ++tally.wrongSide;
-          if (verbose) {
-            // Signed errors in the arm's own frame: along A3 (distal), along A5, and the third
-            // direction (in the shoulder rotation plane, toward the forearm).
-            const Eigen::Vector3d u = (b.points.at("elbow") - b.points.at("GH")).normalized();
-            Eigen::Vector3d n = u.cross(b.points.at("wrist") - b.points.at("elbow")).normalized();
-            const Eigen::Vector3d v = n.cross(u);
-            const auto arm = [&](const Eigen::Vector3d& e) {
-              return fmt::format("({:+.1f} {:+.1f} {:+.1f})", e.dot(u), e.dot(v), e.dot(n));
-            };
-            const Eigen::Vector3d eg = r.joints.ghMm - b.points.at("GH"),
-                                  ee = r.joints.elbowMm - b.points.at("elbow"),
-                                  ew = r.joints.wristMm - b.points.at("wrist");
-            const Eigen::Vector3d egBody = b.bodyFromMesh * eg;
-            std::fprintf(stderr,
-                         "%s σ=%.1f #%d (%s)%s: GH %.1f body(x y z)=(%+.1f %+.1f %+.1f) | elbow "
-                         "%.1f arm(u v n)=%s | wrist %.1f arm=%s\n",
-                         b.name.c_str(), sigma, t, std::string(p4ReadingName(reading)).c_str(),
-                         inMetres ? " [m]" : "", eg.norm(), egBody.x(), egBody.y(), egBody.z(),
-                         ee.norm(), arm(ee).c_str(), ew.norm(), arm(ew).c_str());
-          }
-          const auto point = [&](const std::string& name, const Eigen::Vector3d& p) {
-            if (b.points.contains(name)) err[name].v.push_back((p - b.points.at(name)).norm());
-          };
-          point("GH", r.joints.ghMm);
-          point("elbow", r.joints.elbowMm);
-          point("wrist", r.joints.wristMm);
-          for (const auto& [id, l] : r.landmarks)
-            point(std::string(landmarkName(id)), l.positionMm);
-          // SC in the coronal plane (the rig SC lies deep; the depth along A1 does not matter).
-          const Eigen::Vector3d dsc = b.bodyFromMesh * (r.joints.scMm - b.points.at("SC"));
-          err["SC (coronal)"].v.push_back(std::hypot(dsc.x(), dsc.z()));
-          const auto axis = [&](const std::string& name, const Eigen::Vector3d& d) {
-            if (b.axes.contains(name))
-              err[name + " (deg)"].v.push_back(angleBetweenLines(d, b.axes.at(name)) / kDeg);
-          };
-          axis("A1", r.axes.a1.direction);
-          axis("A2", r.axes.a2.direction);
-          axis("A3", r.axes.a3.direction);
-          axis("A4", r.axes.a4.direction);
-          axis("A5", r.axes.a5.direction);
-          const auto coronal = [&](const Eigen::Vector3d& v) {
-            const Eigen::Vector3d w = b.bodyFromMesh * v;
-            return std::hypot(w.x(), w.z());
-          };
-          signedSeg["d1"].push_back(coronal(r.joints.ghMm - r.joints.scMm) -
-                                    coronal(b.points.at("GH") - b.points.at("SC")));
-          signedSeg["d3"].push_back((r.joints.elbowMm - r.joints.ghMm).norm() -
-                                    (b.points.at("elbow") - b.points.at("GH")).norm());
-          signedSeg["d4"].push_back((r.joints.wristMm - r.joints.elbowMm).norm() -
-                                    (b.points.at("wrist") - b.points.at("elbow")).norm());
-        }
+  if (!summarizePaths.empty()) {
+    std::vector<RunRecord> all;
+    for (const fs::path& path : summarizePaths) {
+      std::ifstream in(path);
+      if (!in) {
+        std::fprintf(stderr, "--summarize %s: cannot read it\n", path.c_str());
+        return 3;
       }
-  for (const P4Reading reading : readings) {
-    const Tally& tally = tallies[reading];
-    const auto& err = tally.err;
-    const auto& signedSeg = tally.signedSeg;
-    const int runs = tally.runs, failures = tally.failures, wrongSide = tally.wrongSide;
-    std::printf("\n### P4 reading: %s (GH rule %s, elbow rule %s, wrist rule %s)\n\n",
-                std::string(p4ReadingName(reading)).c_str(),
-                std::string(ghRuleName(base.gh)).c_str(),
-                std::string(elbowRuleName(base.elbow)).c_str(),
-                std::string(wristRuleName(base.wrist)).c_str());
-    std::printf(
-        "%d bodies × %zu noise levels × %d %s = %d runs; %d failed (%.1f %%); "
-        "side wrong %d times\n\n",
-        static_cast<int>(bodies.size()), noise.size(), transforms,
-        simulate ? "simulated scans" : "rigid motions", runs, failures,
-        100.0 * failures / std::max(runs, 1), wrongSide);
-    std::printf("| quantity | n | median | p95 | max |\n|---|---|---|---|---|\n");
-    for (const auto& [name, s] : err)
-      std::printf("| %s | %zu | %.1f | %.1f | %.1f |\n", name.c_str(), s.v.size(),
-                  quantile(s.v, 0.5), quantile(s.v, 0.95), quantile(s.v, 1.0));
-    std::printf(
-        "\n| segment | n | mean error mm | 95 %% CI of the mean | inside ±5 mm (ISO 20685-1) |\n"
-        "|---|---|---|---|---|\n");
-    for (const auto& [name, v] : signedSeg) {
-      double mean = 0, var = 0;
-      for (double x : v) mean += x;
-      mean /= std::max<std::size_t>(v.size(), 1);
-      for (double x : v) var += (x - mean) * (x - mean);
-      const double sd = v.size() > 1 ? std::sqrt(var / (v.size() - 1)) : 0.0;
-      const double half = 1.96 * sd / std::sqrt(std::max<std::size_t>(v.size(), 1));
-      std::printf("| %s | %zu | %+.1f | [%+.1f, %+.1f] | %s |\n", name.c_str(), v.size(), mean,
-                  mean - half, mean + half,
-                  (mean - half >= -5.0 && mean + half <= 5.0) ? "yes" : "no");
+      for (std::string line; std::getline(in, line);)
+        if (!line.empty()) all.push_back(recordFrom(nlohmann::json::parse(line)));
+    }
+    printAll(all, fmt::format("{} records", all.size()));
+    return 0;
+  }
+  for (int i = first; i < first + mannequins; ++i)
+    bodies.push_back({std::nullopt, virtualSubject(i, so.seed, resolution), i});
+  if (bodies.empty()) {
+    std::fprintf(stderr, "no bodies (give --makehuman DIR, --pair SCAN TRUTH or --mannequins N)\n");
+    return 2;
+  }
+  if (ruleSets.empty()) ruleSets.push_back(base);
+  for (const RuleSet& r : ruleSets)
+    for (const P4Reading p : readings) so.configs.push_back({r, p});
+
+  // Bodies run in parallel (--threads); the scans depend on the body, not on the thread.
+  std::vector<std::vector<RunRecord>> perBody(bodies.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex printMutex;
+  std::ofstream records;
+  if (!recordsPath.empty()) {
+    records.open(recordsPath, std::ios::app);
+    if (!records) {
+      std::fprintf(stderr, "--records %s: cannot open it for appending\n", recordsPath.c_str());
+      return 3;
     }
   }
+  const auto started = std::chrono::steady_clock::now();
+  const auto worker = [&] {
+    for (std::size_t i; (i = next++) < bodies.size();) {
+      std::string name;
+      perBody[i] = runBody(bodies[i], so, so.configs, name);
+      const std::lock_guard lock(printMutex);
+      for (const RunRecord& r : perBody[i]) {
+        if (verbose || r.failed) std::fprintf(stderr, "%s\n", r.line.c_str());
+        if (records) records << recordJson(r).dump() << '\n';
+      }
+      records.flush();
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      std::fprintf(stderr, "[%d/%zu bodies, %.0f s] %s\n", ++done, bodies.size(), s, name.c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::min<int>(threads, static_cast<int>(bodies.size())); ++t)
+    pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  std::vector<RunRecord> all;
+  for (auto& v : perBody)
+    for (auto& r : v) all.push_back(std::move(r));
+  printAll(all, fmt::format("{} bodies, {} {} per noise level", bodies.size(), so.transforms,
+                            so.simulate ? "simulated scans" : "motions"));
+  std::fprintf(stderr, "%.0f s\n",
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   return 0;
 }
