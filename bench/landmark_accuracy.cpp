@@ -23,8 +23,8 @@
 // the mannequin's shape variation seeded with i + 1. Nothing is written to disk.
 // Scans: with --simulate each run is a scan made by the scan simulator (exofit simulate-scan's
 // library: ray casting, TSDF fusion, holes, correlated depth noise σ, a random rigid frame; the
-// head cropped on odd-numbered scans) and handed to the landmark stage in metres on scans 2 and 3
-// of every 4 (the unit then inferred); without it, the body mesh itself after a random rigid
+// head cropped on a fair coin per scan) and handed to the landmark stage in metres on another
+// coin (the unit then inferred); without it, the body mesh itself after a random rigid
 // motion with per-vertex noise along the normals. Every scan is detected under every rule set
 // and P4 reading (the same scan for all of them).
 // --noise levels are run on every body, --sweep-noise levels on the first --sweep-bodies bodies.
@@ -239,6 +239,8 @@ struct RunRecord {
   double sigma = 0.0;
   bool failed = false;
   bool wrongSide = false;
+  bool cropped = false;                     // head cropped off the scan
+  bool inMetres = false;                    // handed over in metres
   std::map<std::string, double> err;        // unsigned errors, mm or degrees
   std::map<std::string, double> signedSeg;  // d1, d3, d4, t: detected − truth, mm
   std::string line;                         // the signed per-run line (--verbose) or the error
@@ -344,8 +346,11 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
     for (int t = 0; t < so.transforms; ++t, ++scanIndex) {
       Mesh scan;
       Truth b;
-      const bool cropped = scanIndex % 2 == 1;
-      const bool inMetres = so.simulate && (scanIndex / 2) % 2 == 1;
+      // Head crop and metres each on a fair coin of the scan's seed, independent of preset, side
+      // and pose.
+      std::mt19937 coin(so.seed * 7717u + static_cast<unsigned>(scanIndex));
+      const bool cropped = so.simulate && std::bernoulli_distribution(0.5)(coin);
+      const bool inMetres = so.simulate && std::bernoulli_distribution(0.5)(coin);
       std::string failure;
       if (so.simulate) {
         mannequin::ScanSimulatorOptions sim;
@@ -379,6 +384,8 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
         rec.rules = ruleSetName(cfg.rules);
         rec.reading = p4ReadingName(cfg.reading);
         rec.sigma = sigma;
+        rec.cropped = cropped;
+        rec.inMetres = inMetres;
         const std::string cfgName =
             fmt::format("{} {}", ruleSetName(cfg.rules), p4ReadingName(cfg.reading));
         if (!failure.empty()) {
@@ -435,8 +442,10 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
 void printTables(const std::vector<const RunRecord*>& recs, const std::string& title,
                  const std::string& what) {
   std::map<std::string, std::vector<double>> err, seg;
-  int failures = 0, wrongSide = 0;
+  int failures = 0, wrongSide = 0, cropped = 0, metres = 0;
   for (const RunRecord* r : recs) {
+    cropped += r->cropped;
+    metres += r->inMetres;
     if (r->failed) {
       ++failures;
       continue;
@@ -445,9 +454,11 @@ void printTables(const std::vector<const RunRecord*>& recs, const std::string& t
     for (const auto& [k, v] : r->err) err[k].push_back(v);
     for (const auto& [k, v] : r->signedSeg) seg[k].push_back(v);
   }
-  std::printf("\n### %s\n\n%s: %zu runs; %d failed (%.1f %%); side wrong %d times\n\n",
-              title.c_str(), what.c_str(), recs.size(), failures,
-              100.0 * failures / std::max<std::size_t>(recs.size(), 1), wrongSide);
+  std::printf(
+      "\n### %s\n\n%s: %zu runs (%d head-cropped, %d in metres); %d failed (%.1f %%); side "
+      "wrong %d times\n\n",
+      title.c_str(), what.c_str(), recs.size(), cropped, metres, failures,
+      100.0 * failures / std::max<std::size_t>(recs.size(), 1), wrongSide);
   std::printf("| quantity | n | median | p95 | max |\n|---|---|---|---|---|\n");
   for (const auto& [name, v] : err)
     std::printf("| %s | %zu | %.1f | %.1f | %.1f |\n", name.c_str(), v.size(), quantile(v, 0.5),
@@ -535,10 +546,10 @@ void printAll(const std::vector<RunRecord>& all, const std::string& what) {
 }
 
 nlohmann::json recordJson(const RunRecord& r) {
-  return {{"rules", r.rules},          {"reading", r.reading},
-          {"sigma", r.sigma},          {"failed", r.failed},
-          {"wrong_side", r.wrongSide}, {"err", r.err},
-          {"signed", r.signedSeg},     {"line", r.line}};
+  return {{"rules", r.rules},     {"reading", r.reading},      {"sigma", r.sigma},
+          {"failed", r.failed},   {"wrong_side", r.wrongSide}, {"err", r.err},
+          {"cropped", r.cropped}, {"metres", r.inMetres},      {"signed", r.signedSeg},
+          {"line", r.line}};
 }
 
 RunRecord recordFrom(const nlohmann::json& j) {
@@ -548,6 +559,8 @@ RunRecord recordFrom(const nlohmann::json& j) {
   r.sigma = j.at("sigma").get<double>();
   r.failed = j.at("failed").get<bool>();
   r.wrongSide = j.at("wrong_side").get<bool>();
+  r.cropped = j.value("cropped", false);
+  r.inMetres = j.value("metres", false);
   r.err = j.at("err").get<std::map<std::string, double>>();
   r.signedSeg = j.at("signed").get<std::map<std::string, double>>();
   r.line = j.at("line").get<std::string>();
