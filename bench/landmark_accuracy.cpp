@@ -27,7 +27,8 @@
 // coin (the unit then inferred); without it, the body mesh itself after a random rigid
 // motion with per-vertex noise along the normals. Every scan is detected under every rule set
 // and P4 reading (the same scan for all of them).
-// --noise levels are run on every body, --sweep-noise levels on the first --sweep-bodies bodies.
+// --noise levels are run on every body, then --sweep-noise levels on the bodies numbered below
+// --sweep-bodies.
 // --records appends every run (errors and the signed per-run line) to a JSON-lines file;
 // --summarize prints the tables of such files, so a long study can run in pieces (--first).
 // --threads runs bodies in parallel; the scans and results do not depend on it.
@@ -268,6 +269,7 @@ struct BodySource {
   std::optional<Truth> loaded;
   std::optional<mannequin::MannequinOptions> mannequin;
   int index = 0;  // sets the scan seeds and sweep membership: the subject number for mannequins
+  bool sweep = false;  // this job runs the --sweep-noise levels (else the --noise levels)
 };
 
 // One detection's errors against truth `b` (scan frame, mm).
@@ -336,12 +338,11 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
     body = fromSubjectTruth(src.mannequin->subjectId, std::move(made->mesh), made->truth);
   }
   progressName = body.name;
-  std::vector<double> levels = so.noise;
-  if (src.index < so.sweepBodies)
-    levels.insert(levels.end(), so.sweepNoise.begin(), so.sweepNoise.end());
+  const std::vector<double>& levels = src.sweep ? so.sweepNoise : so.noise;
   // Scan numbers depend on the body's index only, so a run split with --first gives the same scans.
   int scanIndex =
-      src.index * so.transforms * static_cast<int>(so.noise.size() + so.sweepNoise.size());
+      src.index * so.transforms * static_cast<int>(so.noise.size() + so.sweepNoise.size()) +
+      (src.sweep ? so.transforms * static_cast<int>(so.noise.size()) : 0);
   for (double sigma : levels)
     for (int t = 0; t < so.transforms; ++t, ++scanIndex) {
       Mesh scan;
@@ -715,6 +716,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no bodies (give --makehuman DIR, --pair SCAN TRUTH or --mannequins N)\n");
     return 2;
   }
+  // The sweep levels run after every body's --noise levels (a study stopped early then has the
+  // main figures for all bodies).
+  for (std::size_t i = 0, n = bodies.size(); i < n; ++i)
+    if (bodies[i].index < so.sweepBodies && !so.sweepNoise.empty()) {
+      BodySource again = bodies[i];
+      again.sweep = true;
+      bodies.push_back(std::move(again));
+    }
   if (ruleSets.empty()) ruleSets.push_back(base);
   for (const RuleSet& r : ruleSets)
     for (const P4Reading p : readings) so.configs.push_back({r, p});
@@ -745,7 +754,7 @@ int main(int argc, char** argv) {
       records.flush();
       const double s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      std::fprintf(stderr, "[%d/%zu bodies, %.0f s] %s\n", ++done, bodies.size(), s, name.c_str());
+      std::fprintf(stderr, "[%d/%zu jobs, %.0f s] %s\n", ++done, bodies.size(), s, name.c_str());
     }
   };
   std::vector<std::thread> pool;
@@ -756,8 +765,10 @@ int main(int argc, char** argv) {
   std::vector<RunRecord> all;
   for (auto& v : perBody)
     for (auto& r : v) all.push_back(std::move(r));
-  printAll(all, fmt::format("{} bodies, {} {} per noise level", bodies.size(), so.transforms,
-                            so.simulate ? "simulated scans" : "motions"));
+  printAll(all,
+           fmt::format("{} bodies, {} {} per noise level",
+                       std::ranges::count_if(bodies, [](const BodySource& b) { return !b.sweep; }),
+                       so.transforms, so.simulate ? "simulated scans" : "motions"));
   std::fprintf(stderr, "%.0f s\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   return 0;
