@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -71,21 +72,39 @@ kinematics::ExoskeletonModel withRange(Variant v, int joint, double minDeg, doub
 struct Measured {
   double volume = 0.0, convex = 0.0, radius = 0.0, seconds = 0.0;
   long points = 0;
+  int evaluations = 0;  // of the automatic R search
 };
 
-Measured hullOf(const Vertices& points, std::optional<double> radius = std::nullopt) {
+Measured hullOf(const Vertices& points, std::optional<double> radius = std::nullopt,
+                int maxEvaluations = workspace::AutoRadiusOptions{}.maxEvaluations) {
   const auto t0 = std::chrono::steady_clock::now();
-  Result<workspace::Hull> h = workspace::computeConcaveHull(
-      points, {.alphaRadiusMm = radius, .surface = workspace::HullSurface::Skip});
+  workspace::HullOptions o{.alphaRadiusMm = radius, .surface = workspace::HullSurface::Skip};
+  o.autoRadius.maxEvaluations = maxEvaluations;
+  Result<workspace::Hull> h = workspace::computeConcaveHull(points, o);
   if (!h) {
-    // Reported as NaN in the tables (grid clouds can defeat the automatic R), not fatal.
+    // Grid clouds can defeat the automatic R: reported as "no acceptable R" with the convex
+    // hull (R = ∞) so the row still says something, not fatal.
     fmt::print(stderr, "hull failed ({} points): {}\n", points.rows(), h.error().message);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    return {nan, nan, nan, seconds(t0), static_cast<long>(points.rows())};
+    Result<workspace::Hull> convex = workspace::computeConcaveHull(
+        points, {.alphaRadiusMm = 1e30, .surface = workspace::HullSurface::Skip});
+    return {nan,
+            convex ? m3(convex->convexHullVolumeMm3) : nan,
+            nan,
+            seconds(t0),
+            static_cast<long>(points.rows()),
+            maxEvaluations};
   }
-  return {m3(h->volumeMm3), m3(h->convexHullVolumeMm3), h->alphaRadiusMm, seconds(t0),
-          static_cast<long>(points.rows())};
+  return {m3(h->volumeMm3), m3(h->convexHullVolumeMm3),       h->alphaRadiusMm,
+          seconds(t0),      static_cast<long>(points.rows()), h->radiusEvaluations};
 }
+
+// "R auto" column text: the radius, or why there is none.
+std::string radiusText(const Measured& h) {
+  return std::isnan(h.radius) ? fmt::format("no acceptable R in {} evaluations", h.evaluations)
+                              : fmt::format("{:.1f}", h.radius);
+}
+std::string volumeText(double v) { return std::isnan(v) ? "—" : fmt::format("{:.4f}", v); }
 
 Vertices sweep(const kinematics::ExoskeletonModel& model, const workspace::SweepOptions& o,
                std::string* description = nullptr) {
@@ -265,106 +284,235 @@ HumanCloud humanWorkspace(const HumanRom& r, long samples) {
   return out;
 }
 
+// The paper's hull of `cloud` at each radius (one triangulation); the last radius should be
+// kConvexR so the convex hull comes with it.
+constexpr double kConvexR = 1e30;
+std::vector<workspace::RadiusSample> atRadii(const Vertices& cloud, const std::vector<double>& r) {
+  Result<std::vector<workspace::RadiusSample>> s = workspace::sweepHullRadius(cloud, r);
+  if (!s) {
+    fmt::print(stderr, "radius sweep failed: {}\n", s.error().message);
+    std::exit(1);
+  }
+  return *s;
+}
+
+std::string cell(const workspace::RadiusSample& s) {
+  return fmt::format("{:.4f}{}", m3(s.volumeMm3), s.topology.acceptable() ? "" : "*");
+}
+std::string radiusLabel(double r) {
+  return r >= kConvexR ? "∞ (convex)" : fmt::format("{:.0f}", r);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool quick = false;
+  std::string only;     // comma-separated section names; empty: all
+  int humanModels = 4;  // how many of the human variants to build (the first is the reference)
   fs::path plots, data = fs::path(EXOFIT_SOURCE_DIR) / ".." / "shared" / "data";
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0)
       quick = true;
     else if (std::strcmp(argv[i], "--plots") == 0 && i + 1 < argc)
       plots = argv[++i];
-    else
+    else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+      only = argv[++i];
+    else if (std::strcmp(argv[i], "--human-models") == 0 && i + 1 < argc)
+      humanModels = std::max(1, std::atoi(argv[++i]));
+    else if (std::strcmp(argv[i], "--help") == 0) {
+      fmt::print(
+          "exofit_reproduction_study [--quick] [--only SECTIONS] [--human-models N] [--plots DIR] "
+          "[SHARED_DATA_DIR]\n"
+          "  sections: sampling, elbow, clavicle, radius, match, human, fit (fit needs human)\n");
+      return 0;
+    } else
       data = argv[i];
   }
+  auto wanted = [&](std::string_view name) {
+    return only.empty() ||
+           ("," + only + ",").find("," + std::string(name) + ",") != std::string::npos;
+  };
+  const auto tStudy = std::chrono::steady_clock::now();
+  auto section = [&](std::string_view name) {
+    fmt::print(stderr, "[{:.0f} s] {}\n", seconds(tStudy), name);
+  };
   const long nMain = quick ? 100000 : 300000;
+  // The automatic R on a grid cloud rarely succeeds (lattice slivers); cap its search so a
+  // failing row costs a bounded number of boundary evaluations.
+  const int gridEvaluations = 20;
 
   // 1. Device volumes against sampling ([PM18] Table 6).
-  fmt::print(
-      "## Device volumes against sampling (Table 2 dimensions, Table 4 ranges, elbow 0–145°)\n\n");
-  fmt::print(
-      "| variant | sampling | points | R auto mm | concave m³ | convex m³ | paper m³ | time s "
-      "|\n|---|---|---|---|---|---|---|---|\n");
-  std::vector<workspace::SweepOptions> samplings{grid(15.0), grid(10.0), sobol(100000),
-                                                 sobol(300000)};
-  if (!quick) samplings.push_back(sobol(1000000));
-  std::map<std::string, std::map<Variant, Measured>> bySampling;
-  for (const workspace::SweepOptions& s : samplings)
-    for (Variant v : kVariants) {
-      std::string description;
-      const Vertices cloud = sweep(kinematics::table2Model(v), s, &description);
-      const Measured h = hullOf(cloud);
-      // The grid's pose count differs between variants: key by the sampling rule alone.
-      bySampling[description.substr(0, description.find(" ("))][v] = h;
-      fmt::print("| {} | {} | {} | {:.1f} | {:.4f} | {:.4f} | {:.4f} | {:.1f} |\n", label(v),
-                 description, h.points, h.radius, h.volume, h.convex, kPaperVolume.at(v),
-                 h.seconds);
-      std::fflush(stdout);
-    }
-  fmt::print(
-      "\n| sampling | coronal / none | transverse / none | (paper 1.314, 1.255) "
-      "|\n|---|---|---|---|\n");
-  for (const auto& [name, row] : bySampling)
-    fmt::print("| {} | {:.3f} | {:.3f} | |\n", name,
-               row.at(Variant::CoronalClavicle).volume / row.at(Variant::NoClavicle).volume,
-               row.at(Variant::TransverseClavicle).volume / row.at(Variant::NoClavicle).volume);
-
-  // 2. Elbow range.
-  fmt::print(
-      "\n## Elbow range (Sobol {} poses)\n\n| elbow | variant | concave m³ | convex m³ "
-      "|\n|---|---|---|---|\n",
-      nMain);
-  for (auto [lo, hi] :
-       std::vector<std::pair<double, double>>{{0, 90}, {0, 120}, {0, 145}, {0, 160}, {-10, 145}})
-    for (Variant v : kVariants) {
-      workspace::SweepOptions o = sobol(nMain);
-      o.elbowRangeRad = JointRange{rad(lo), rad(hi)};
-      const Measured h = hullOf(sweep(kinematics::table2Model(v), o));
-      fmt::print("| {:.0f}…{:.0f}° | {} | {:.4f} | {:.4f} |\n", lo, hi, label(v), h.volume,
-                 h.convex);
-      std::fflush(stdout);
-    }
-
-  // 3. Clavicle (SC) range.
-  fmt::print(
-      "\n## Clavicle range (Sobol {} poses, elbow 0–145°)\n\n| SC range | variant | concave m³ | "
-      "convex m³ |\n|---|---|---|---|\n",
-      nMain);
-  for (auto [lo, hi] :
-       std::vector<std::pair<double, double>>{{-5, 15}, {-5, 25}, {-10, 30}, {0, 40}})
-    for (Variant v : {Variant::CoronalClavicle, Variant::TransverseClavicle}) {
-      const Measured h = hullOf(sweep(withRange(v, 0, lo, hi), sobol(nMain)));
-      fmt::print("| {:.0f}…{:.0f}° | {} | {:.4f} | {:.4f} |\n", lo, hi, label(v), h.volume,
-                 h.convex);
-      std::fflush(stdout);
-    }
-
-  // 4. R.
-  fmt::print(
-      "\n## Hull radius R (coronal, Sobol {} poses)\n\n| R mm | volume m³ | boundary pieces | "
-      "manifold |\n|---|---|---|---|\n",
-      nMain);
-  {
-    const Vertices cloud = sweep(kinematics::table2Model(Variant::CoronalClavicle), sobol(nMain));
-    const Measured automatic = hullOf(cloud);
-    std::vector<double> radii{automatic.radius * 0.5,
-                              automatic.radius,
-                              automatic.radius * 2.0,
-                              50.0,
-                              100.0,
-                              200.0,
-                              400.0,
-                              1e7};
-    std::sort(radii.begin(), radii.end());
-    Result<std::vector<workspace::RadiusSample>> s = workspace::sweepHullRadius(cloud, radii);
-    for (const workspace::RadiusSample& r : *s)
-      fmt::print("| {:.1f}{} | {:.4f} | {} | {} |\n", r.alphaRadiusMm,
-                 std::abs(r.alphaRadiusMm - automatic.radius) < 1e-9 ? " (auto)" : "",
-                 m3(r.volumeMm3), r.topology.components, r.topology.manifold() ? "yes" : "no");
+  if (wanted("sampling")) {
+    section("sampling");
+    fmt::print(
+        "## Device volumes against sampling (Table 2 dimensions, Table 4 ranges, elbow "
+        "0–145°)\n\n");
+    fmt::print(
+        "| variant | sampling | points | R auto mm | concave m³ | convex m³ | paper m³ | time s "
+        "|\n|---|---|---|---|---|---|---|---|\n");
+    // The 10° grid (327 600 poses for a clavicle variant) costs minutes per row and its
+    // automatic R fails anyway: full study only.
+    std::vector<workspace::SweepOptions> samplings{grid(15.0), sobol(100000), sobol(300000)};
+    if (!quick) samplings.insert(samplings.begin() + 1, grid(10.0));
+    if (!quick) samplings.push_back(sobol(1000000));
+    std::map<std::string, std::map<Variant, Measured>> bySampling;
+    for (const workspace::SweepOptions& s : samplings)
+      for (Variant v : kVariants) {
+        std::string description;
+        const Vertices cloud = sweep(kinematics::table2Model(v), s, &description);
+        const bool isGrid = s.sampling == workspace::SweepSampling::Grid;
+        const Measured h = isGrid ? hullOf(cloud, std::nullopt, gridEvaluations) : hullOf(cloud);
+        // The grid's pose count differs between variants: key by the sampling rule alone.
+        bySampling[description.substr(0, description.find(" ("))][v] = h;
+        fmt::print("| {} | {} | {} | {} | {} | {:.4f} | {:.4f} | {:.1f} |\n", label(v), description,
+                   h.points, radiusText(h), volumeText(h.volume), h.convex, kPaperVolume.at(v),
+                   h.seconds);
+        std::fflush(stdout);
+      }
+    fmt::print(
+        "\n| sampling | coronal / none | transverse / none | (paper 1.314, 1.255) "
+        "|\n|---|---|---|---|\n");
+    for (const auto& [name, row] : bySampling)
+      fmt::print(
+          "| {} | {} | {} | |\n", name,
+          volumeText(row.at(Variant::CoronalClavicle).volume / row.at(Variant::NoClavicle).volume),
+          volumeText(row.at(Variant::TransverseClavicle).volume /
+                     row.at(Variant::NoClavicle).volume));
   }
 
-  // 5. The human workspace.
+  // 2. Elbow range.
+  if (wanted("elbow")) {
+    section("elbow");
+    fmt::print(
+        "\n## Elbow range (Sobol {} poses)\n\n| elbow | variant | R auto mm | concave m³ | convex "
+        "m³ "
+        "|\n|---|---|---|---|---|\n",
+        nMain);
+    for (auto [lo, hi] :
+         std::vector<std::pair<double, double>>{{0, 90}, {0, 120}, {0, 145}, {0, 160}, {-10, 145}})
+      for (Variant v : kVariants) {
+        workspace::SweepOptions o = sobol(nMain);
+        o.elbowRangeRad = JointRange{rad(lo), rad(hi)};
+        const Measured h = hullOf(sweep(kinematics::table2Model(v), o));
+        fmt::print("| {:.0f}…{:.0f}° | {} | {} | {} | {:.4f} |\n", lo, hi, label(v), radiusText(h),
+                   volumeText(h.volume), h.convex);
+        std::fflush(stdout);
+      }
+  }
+
+  // 3. Clavicle (SC) range.
+  if (wanted("clavicle")) {
+    section("clavicle");
+    fmt::print(
+        "\n## Clavicle range (Sobol {} poses, elbow 0–145°)\n\n| SC range | variant | R auto mm | "
+        "concave m³ | convex m³ |\n|---|---|---|---|---|\n",
+        nMain);
+    for (auto [lo, hi] :
+         std::vector<std::pair<double, double>>{{-5, 15}, {-5, 25}, {-10, 30}, {0, 40}})
+      for (Variant v : {Variant::CoronalClavicle, Variant::TransverseClavicle}) {
+        const Measured h = hullOf(sweep(withRange(v, 0, lo, hi), sobol(nMain)));
+        fmt::print("| {:.0f}…{:.0f}° | {} | {} | {} | {:.4f} |\n", lo, hi, label(v), radiusText(h),
+                   volumeText(h.volume), h.convex);
+        std::fflush(stdout);
+      }
+  }
+
+  // 4. One common R for the three devices (Table 4 ranges, elbow 0–145°).
+  const std::vector<double> radii{40, 60, 80, 100, 120, 150, 200, 300, 500, kConvexR};
+  std::map<Variant, Vertices> deviceCloud;
+  for (Variant v : kVariants) deviceCloud[v] = sweep(kinematics::table2Model(v), sobol(nMain));
+  std::map<Variant, std::vector<workspace::RadiusSample>> deviceAtR;
+  if (wanted("radius")) {
+    section("common R");
+    fmt::print(
+        "\n## One common R for the three devices (Sobol {} poses, elbow 0–145°; * = boundary "
+        "not closed/manifold/one piece at that R)\n\n| R mm | no clavicle m³ | coronal m³ | "
+        "transverse m³ | coronal / none | transverse / none |\n|---|---|---|---|---|---|\n",
+        nMain);
+    for (Variant v : kVariants) deviceAtR[v] = atRadii(deviceCloud[v], radii);
+    for (size_t k = 0; k < radii.size(); ++k) {
+      const double none = deviceAtR[Variant::NoClavicle][k].volumeMm3;
+      fmt::print("| {} | {} | {} | {} | {:.3f} | {:.3f} |\n", radiusLabel(radii[k]),
+                 cell(deviceAtR[Variant::NoClavicle][k]),
+                 cell(deviceAtR[Variant::CoronalClavicle][k]),
+                 cell(deviceAtR[Variant::TransverseClavicle][k]),
+                 deviceAtR[Variant::CoronalClavicle][k].volumeMm3 / none,
+                 deviceAtR[Variant::TransverseClavicle][k].volumeMm3 / none);
+    }
+    fmt::print("| paper | 0.3137 | 0.4123 | 0.3936 | 1.314 | 1.255 |\n");
+    std::fflush(stdout);
+  }
+
+  // 5. Which elbow range, clavicle travel and common R match the paper's three rows together.
+  if (wanted("match")) {
+    section("match search");
+    const std::vector<double> elbows{120, 145, 160};
+    const std::vector<double> travels{20, 30, 40};  // SC −5…(−5 + travel)
+    const std::vector<double> mr{60, 80, 100, 120, 150, 200, 300, kConvexR};
+    struct Row {
+      double elbow, travel, radius, none, coronal, transverse, score;
+      bool acceptable;
+    };
+    std::vector<Row> rows;
+    for (double e : elbows) {
+      workspace::SweepOptions o = sobol(nMain);
+      o.elbowRangeRad = JointRange{0.0, rad(e)};
+      const auto none = atRadii(sweep(kinematics::table2Model(Variant::NoClavicle), o), mr);
+      for (double t : travels) {
+        const auto cor = atRadii(sweep(withRange(Variant::CoronalClavicle, 0, -5, -5 + t), o), mr);
+        const auto tra =
+            atRadii(sweep(withRange(Variant::TransverseClavicle, 0, -5, -5 + t), o), mr);
+        for (size_t k = 0; k < mr.size(); ++k) {
+          Row r{e,
+                t,
+                mr[k],
+                m3(none[k].volumeMm3),
+                m3(cor[k].volumeMm3),
+                m3(tra[k].volumeMm3),
+                0.0,
+                none[k].topology.acceptable() && cor[k].topology.acceptable() &&
+                    tra[k].topology.acceptable()};
+          r.score = std::max({std::abs(r.none / 0.3137 - 1.0), std::abs(r.coronal / 0.4123 - 1.0),
+                              std::abs(r.transverse / 0.3936 - 1.0)});
+          rows.push_back(r);
+        }
+      }
+      section(fmt::format("match search: elbow {} done", e));
+    }
+    std::sort(rows.begin(), rows.end(),
+              [](const Row& a, const Row& b) { return a.score < b.score; });
+    fmt::print(
+        "\n## Elbow range × clavicle travel × common R against the paper's three volumes (Sobol "
+        "{} poses; SC −5…(−5 + travel); {} combinations; the 12 closest, worst relative error "
+        "over the three rows)\n\n| elbow max ° | SC travel ° | R mm | no clavicle m³ | coronal m³ "
+        "| "
+        "transverse m³ | worst error | all boundaries acceptable "
+        "|\n|---|---|---|---|---|---|---|---|\n",
+        nMain, rows.size());
+    for (size_t i = 0; i < std::min<size_t>(12, rows.size()); ++i) {
+      const Row& r = rows[i];
+      fmt::print("| {:.0f} | {:.0f} | {} | {:.4f} | {:.4f} | {:.4f} | {:.1f} % | {} |\n", r.elbow,
+                 r.travel, radiusLabel(r.radius), r.none, r.coronal, r.transverse, 100.0 * r.score,
+                 r.acceptable ? "yes" : "no");
+    }
+    const auto best20 =
+        std::find_if(rows.begin(), rows.end(), [](const Row& r) { return r.travel == 20; });
+    if (best20 != rows.end())
+      fmt::print(
+          "\nClosest with Table 4's 20° travel: elbow 0…{:.0f}°, R {}: {:.4f} / {:.4f} / {:.4f} "
+          "m³, worst error {:.1f} %.\n",
+          best20->elbow, radiusLabel(best20->radius), best20->none, best20->coronal,
+          best20->transverse, 100.0 * best20->score);
+    std::fflush(stdout);
+  }
+
+  if (!wanted("human")) {
+    section("done");
+    return 0;
+  }
+
+  // 6. The human workspace.
+  section("human");
   fmt::print("\n## Human workspace\n\n");
   const std::optional<ShoulderMeasurements> seth =
       measureSeth(data / "thoracoscapular-seth2019-trc");
@@ -405,58 +553,164 @@ int main(int argc, char** argv) {
     small.internalRotationDeg = small.externalRotationDeg = 45.0;
     humans.push_back({"measured, extension and rotations 45°", small});
   }
-  fmt::print("| human model | sampled | kept | R auto mm | volume m³ |\n|---|---|---|---|---|\n");
+  humans.resize(std::min(humans.size(), static_cast<size_t>(humanModels)));
+  fmt::print(
+      "| human model | sampled | kept | R auto mm | volume m³ | convex m³ "
+      "|\n|---|---|---|---|---|---|\n");
   std::vector<Vertices> humanClouds;
+  std::vector<std::optional<workspace::WorkspaceSolid>> humanSolids;  // automatic R
+  const workspace::FitOptions autoFit;
   for (const HumanCase& c : humans) {
     HumanCloud h = humanWorkspace(c.rom, nHuman);
-    const Measured v = hullOf(h.points);
-    fmt::print("| {} | {} | {} | {:.1f} | {:.4f} |\n", c.name, h.sampled, h.points.rows(), v.radius,
-               v.volume);
+    Result<workspace::WorkspaceSolid> w = workspace::prepareWorkspace(h.points, autoFit);
+    if (w)
+      fmt::print("| {} | {} | {} | {:.1f}{} | {:.4f} | {:.4f} |\n", c.name, h.sampled,
+                 h.points.rows(), w->hull.alphaRadiusMm, w->wrapped ? " (wrapped)" : "",
+                 m3(w->volumeMm3()), m3(w->hull.convexHullVolumeMm3));
+    else
+      fmt::print("| {} | {} | {} | {} | — | — |\n", c.name, h.sampled, h.points.rows(),
+                 w.error().message);
     std::fflush(stdout);
     humanClouds.push_back(std::move(h.points));
+    humanSolids.push_back(w ? std::optional(std::move(*w)) : std::nullopt);
   }
   fmt::print(
       "\nPaper: 0.2756 m³ ([PM18] Table 6); [C19]: 0.350 m³ free, 0.223 m³ with "
       "protraction/retraction held at zero.\n");
 
-  // 6. P(k) against the first human model ([PM18] Table 7, Fig. 13).
-  fmt::print("\n## Fitting index against the human model (Sobol {} device poses)\n\n", nMain);
-  fmt::print(
-      "| variant | device m³ | ∩ human m³ (exact) | ∩ columns m³ | P(0) | P(1) | paper P(0) | "
-      "paper P(1) |\n|---|---|---|---|---|---|---|---|\n");
-  workspace::FitOptions fit;
-  Result<workspace::WorkspaceSolid> human = workspace::prepareWorkspace(humanClouds.front(), fit);
-  if (!human) {
-    fmt::print(stderr, "human hull: {}\n", human.error().message);
-    return 1;
+  if (!wanted("fit") || !humanSolids.front()) {
+    section("done");
+    return 0;
   }
-  std::vector<workspace::FitCurve> curves;
+
+  // 7. P(k) ([PM18] Table 7, Fig. 13): automatic R per cloud, then one common R.
+  section("fit");
+  std::map<Variant, workspace::WorkspaceSolid> autoDevices;
   for (Variant v : kVariants) {
-    Result<workspace::WorkspaceSolid> device =
-        workspace::prepareWorkspace(sweep(kinematics::table2Model(v), sobol(nMain)), fit);
-    Result<workspace::WorkspaceFit> f =
-        device ? workspace::fitWorkspaces(*human, *device, fit) : std::unexpected(device.error());
-    if (!f) {
-      fmt::print(stderr, "{}: {}\n", label(v), f.error().message);
+    Result<workspace::WorkspaceSolid> d = workspace::prepareWorkspace(deviceCloud[v], autoFit);
+    if (!d) {
+      fmt::print(stderr, "{}: {}\n", label(v), d.error().message);
       return 1;
     }
-    fmt::print("| {} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {:.3f} | {:.2f} | {:.2f} |\n", label(v),
-               m3(f->index.deviceMm3), m3(f->index.intersectionMm3), m3(f->columnIntersectionMm3),
-               f->index.p0(), f->index.p1(), kPaperP.at(v).first, kPaperP.at(v).second);
-    std::fflush(stdout);
-    curves.push_back({label(v), f->index.p0(), f->index.p1()});
+    autoDevices.emplace(v, std::move(*d));
   }
-  fmt::print("\nhuman: {:.4f} m³ (R = {:.1f} mm){}\n", m3(human->volumeMm3()),
-             human->hull.alphaRadiusMm, human->wrapped ? ", wrapped" : "");
+  std::vector<double> commonCandidates(radii.begin(), radii.end() - 1);
+  double commonR = 0.0;
+  const auto humanAtR = deviceAtR.empty() ? std::vector<workspace::RadiusSample>{}
+                                          : atRadii(humanClouds.front(), commonCandidates);
+  for (size_t k = 0; k < humanAtR.size() && commonR == 0.0; ++k)
+    if (humanAtR[k].topology.acceptable() &&
+        std::all_of(kVariants.begin(), kVariants.end(),
+                    [&](Variant v) { return deviceAtR[v][k].topology.acceptable(); }))
+      commonR = commonCandidates[k];
+  struct FitSetting {
+    std::string name;
+    std::optional<double> radius;
+  };
+  std::vector<FitSetting> settings{{"automatic R per cloud", std::nullopt}};
+  if (commonR > 0.0)
+    settings.push_back({fmt::format("common R = {:.0f} mm (smallest of the list at which all four "
+                                    "boundaries pass)",
+                                    commonR),
+                        commonR});
+  else if (!deviceAtR.empty())
+    fmt::print("\nNo R of the list passes the criterion for all four clouds.\n");
+  std::vector<std::vector<workspace::FitCurve>> curvesBySetting;
+  for (const FitSetting& setting : settings) {
+    fmt::print(
+        "\n## Fitting index, {} (human model 1, devices Sobol {} poses)\n\n| workspace | volume m³ "
+        "| "
+        "R mm | ∩ human m³ (exact) | ∩ columns m³ | P(0) | P(1) | paper ∩ m³ | paper P(0) | "
+        "paper P(1) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        setting.name, nMain);
+    workspace::FitOptions fit;
+    fit.hull.alphaRadiusMm = setting.radius;
+    Result<workspace::WorkspaceSolid> human =
+        setting.radius ? workspace::prepareWorkspace(humanClouds.front(), fit)
+                       : Result<workspace::WorkspaceSolid>(*humanSolids.front());
+    if (!human) {
+      fmt::print(stderr, "human hull: {}\n", human.error().message);
+      return 1;
+    }
+    fmt::print("| human model 1 | {:.4f} | {:.1f}{} | | | | | | | |\n", m3(human->volumeMm3()),
+               human->hull.alphaRadiusMm, human->wrapped ? " (wrapped)" : "");
+    const std::map<Variant, double> paperIntersection{{Variant::NoClavicle, 0.1931},
+                                                      {Variant::CoronalClavicle, 0.2267},
+                                                      {Variant::TransverseClavicle, 0.2264}};
+    std::vector<workspace::FitCurve> curves;
+    for (Variant v : kVariants) {
+      Result<workspace::WorkspaceSolid> device =
+          setting.radius ? workspace::prepareWorkspace(deviceCloud[v], fit)
+                         : Result<workspace::WorkspaceSolid>(autoDevices.at(v));
+      Result<workspace::WorkspaceFit> f =
+          device ? workspace::fitWorkspaces(*human, *device, fit) : std::unexpected(device.error());
+      if (!f) {
+        fmt::print(stderr, "{}: {}\n", label(v), f.error().message);
+        return 1;
+      }
+      fmt::print(
+          "| {} | {:.4f} | {:.1f}{} | {:.4f} | {:.4f} | {:.3f} | {:.3f} | {:.4f} | {:.2f} | {:.2f} "
+          "|\n",
+          label(v), m3(f->index.deviceMm3), device->hull.alphaRadiusMm,
+          device->wrapped ? " (wrapped)" : "", m3(f->index.intersectionMm3),
+          m3(f->columnIntersectionMm3), f->index.p0(), f->index.p1(), paperIntersection.at(v),
+          kPaperP.at(v).first, kPaperP.at(v).second);
+      std::fflush(stdout);
+      curves.push_back({label(v), f->index.p0(), f->index.p1()});
+    }
+    curvesBySetting.push_back(curves);
+  }
+
+  // 8. P(0)/P(1) against each human model (automatic R): how the human assumptions move them.
+  section("fit per human model");
+  fmt::print(
+      "\n## P(0) / P(1) against each human model (automatic R per cloud)\n\n| human model | "
+      "human m³ | no clavicle | coronal | transverse |\n|---|---|---|---|---|\n");
+  {
+    for (size_t h = 0; h < humans.size(); ++h) {
+      if (!humanSolids[h]) {
+        fmt::print("| {} | no hull | | | |\n", humans[h].name);
+        continue;
+      }
+      const workspace::WorkspaceSolid& human = *humanSolids[h];
+      fmt::print("| {} | {:.4f} |", humans[h].name, m3(human.volumeMm3()));
+      for (Variant v : kVariants) {
+        Result<workspace::WorkspaceFit> f =
+            workspace::fitWorkspaces(human, autoDevices.at(v), autoFit);
+        if (f)
+          fmt::print(" {:.3f} / {:.3f} |", f->index.p0(), f->index.p1());
+        else
+          fmt::print(" {} |", f.error().message);
+      }
+      fmt::print("\n");
+      std::fflush(stdout);
+    }
+    fmt::print("| paper | 0.2756 | 0.70 / 0.61 | 0.82 / 0.55 | 0.82 / 0.57 |\n");
+  }
+
   if (!plots.empty()) {
     fs::create_directories(plots);
+    std::vector<workspace::FitCurve> withPaper = curvesBySetting.front();
+    for (Variant v : kVariants)
+      withPaper.push_back({"[PM18] " + label(v), kPaperP.at(v).first, kPaperP.at(v).second});
     for (const char* ext : {"svg", "png"}) {
       const fs::path p = plots / fmt::format("reproduction_fig13.{}", ext);
       if (Status s = workspace::writeFitPlot(
-              p, curves, {.title = "P(k): Table 2 devices against the human model"});
+              p, withPaper,
+              {.title = "P(k): Table 2 devices (automatic R) against human model 1, and [PM18]"});
           !s)
         fmt::print(stderr, "{}\n", s.error().message);
+      if (curvesBySetting.size() > 1) {
+        const fs::path q = plots / fmt::format("reproduction_fig13_common_r.{}", ext);
+        if (Status s = workspace::writeFitPlot(
+                q, curvesBySetting[1],
+                {.title = fmt::format("P(k) at one common R = {:.0f} mm", commonR)});
+            !s)
+          fmt::print(stderr, "{}\n", s.error().message);
+      }
     }
   }
+  section("done");
+  fmt::print("\nStudy time: {:.0f} s wall.\n", seconds(tStudy));
   return 0;
 }
