@@ -696,8 +696,7 @@ int main(int argc, char** argv) {
     for (const char* ext : {"svg", "png"}) {
       const fs::path p = plots / fmt::format("reproduction_fig13.{}", ext);
       if (Status s = workspace::writeFitPlot(
-              p, withPaper,
-              {.title = "P(k): Table 2 devices (automatic R) against human model 1, and [PM18]"});
+              p, withPaper, {.title = "P(k): Table 2 devices vs human model, and [PM18]"});
           !s)
         fmt::print(stderr, "{}\n", s.error().message);
       if (curvesBySetting.size() > 1) {
