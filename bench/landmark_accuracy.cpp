@@ -480,16 +480,27 @@ void printTables(const std::vector<const RunRecord*>& recs, const std::string& t
   }
 }
 
-// One line per configuration and noise level: the figures the targets name.
-void printSweep(const std::vector<RunRecord>& all) {
+// The (rules, P4 reading) configurations of a run in first-seen order, and its noise levels
+// ascending.
+struct ConfigsAndLevels {
   std::vector<std::pair<std::string, std::string>> configs;
   std::vector<double> levels;
+};
+
+ConfigsAndLevels configsAndLevels(const std::vector<RunRecord>& all) {
+  ConfigsAndLevels out;
   for (const RunRecord& r : all) {
-    if (std::ranges::find(configs, std::pair{r.rules, r.reading}) == configs.end())
-      configs.emplace_back(r.rules, r.reading);
-    if (std::ranges::find(levels, r.sigma) == levels.end()) levels.push_back(r.sigma);
+    if (std::ranges::find(out.configs, std::pair{r.rules, r.reading}) == out.configs.end())
+      out.configs.emplace_back(r.rules, r.reading);
+    if (std::ranges::find(out.levels, r.sigma) == out.levels.end()) out.levels.push_back(r.sigma);
   }
-  std::ranges::sort(levels);
+  std::ranges::sort(out.levels);
+  return out;
+}
+
+// One line per configuration and noise level: the figures the targets name.
+void printSweep(const std::vector<RunRecord>& all) {
+  const auto [configs, levels] = configsAndLevels(all);
   std::printf(
       "\n### By noise level\n\n| rules | P4 | σ mm | runs | failed | side wrong | GH median / "
       "p95 | elbow median / p95 | wrist median / p95 | A3 median ° |\n"
@@ -520,14 +531,7 @@ void printSweep(const std::vector<RunRecord>& all) {
 
 // Every table: per configuration, per noise level and over all levels, then the sweep.
 void printAll(const std::vector<RunRecord>& all, const std::string& what) {
-  std::vector<std::pair<std::string, std::string>> configs;
-  std::vector<double> levels;
-  for (const RunRecord& r : all) {
-    if (std::ranges::find(configs, std::pair{r.rules, r.reading}) == configs.end())
-      configs.emplace_back(r.rules, r.reading);
-    if (std::ranges::find(levels, r.sigma) == levels.end()) levels.push_back(r.sigma);
-  }
-  std::ranges::sort(levels);
+  const auto [configs, levels] = configsAndLevels(all);
   for (const auto& [rules, reading] : configs) {
     const std::string cfg = fmt::format("rules {}, P4 reading {}", rules, reading);
     for (double sigma : levels) {
