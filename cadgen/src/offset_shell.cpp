@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "exofit/cadgen/offset_shell.h"
 
+#include "part_model.h"
+
 namespace exofit::cadgen {
 
 double modelledThicknessMm(const OffsetShellOptions& o) {
@@ -29,11 +31,9 @@ Result<Mesh> offsetShell(const SkinSurface& skin, const DistanceFunction& region
   const double g = o.clearanceMm;
   ImplicitSolid solid{.signedDistanceMm =
                           [field, region, g, w, r](const Eigen::Vector3d& p) {
-                            const auto [d, grad] = field->distanceAndGradient(p);
+                            const double d = field->signedDistanceMm(p);
                             if (!region) return layerDistance(d, g, w);
-                            const double len = grad.norm();
-                            const Eigen::Vector3d foot =
-                                len > 1e-9 ? Eigen::Vector3d(p - d * grad / len) : p;
+                            const Eigen::Vector3d foot = detail::smoothFootprint(*field, p, d);
                             return shellValue(d, region(foot), g, w, r);
                           },
                       .boundsMm = bounds,

@@ -12,6 +12,15 @@
 
 namespace exofit::cadgen::detail {
 
+Vec smoothFootprint(const SkinDistanceField& field, const Vec& p, double d) {
+  Vec n;
+  for (int k = 0; k < 3; ++k)
+    n[k] = field.signedDistanceMm(p + kFootprintSmoothingMm * Vec::Unit(k)) -
+           field.signedDistanceMm(p - kFootprintSmoothingMm * Vec::Unit(k));
+  const double len = n.norm();
+  return len > 1e-9 ? Vec(p - d * n / len) : field.footprintMm(p);
+}
+
 namespace {
 
 // The values of a part's terms at a point: the union of its layer pieces (and the inner surface
@@ -31,10 +40,8 @@ double layerValue(const Vec& p, const SkinDistanceField* field,
   double value = std::numeric_limits<double>::infinity();
   d = 0.0;
   if (!field) return value;
-  const auto [dist, grad] = field->distanceAndGradient(p);
-  d = dist;
-  const double len = grad.norm();
-  const Vec foot = len > 1e-9 ? Vec(p - d * grad / len) : p;
+  d = field->signedDistanceMm(p);
+  const Vec foot = smoothFootprint(*field, p, d);
   double best = std::numeric_limits<double>::infinity();
   for (const LayerFunction& layer : layers) {
     const LayerSample s = layer(foot);
@@ -138,8 +145,7 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
       for (double c : t.cutValues) cut = std::max(cut, -c);
       // The blends to bosses and rings (fillet radius) and the rounded rims of cuts, plus a
       // voxel, are joint hardware, not shell: the fit is measured away from them.
-      if (!(t.layer <= solid && t.layer >= cut) || solid < fillet + voxelMm ||
-          -cut < r + voxelMm)
+      if (!(t.layer <= solid && t.layer >= cut) || solid < fillet + voxelMm || -cut < r + voxelMm)
         return std::numeric_limits<double>::quiet_NaN();
       return t.innerMm;
     };

@@ -48,8 +48,17 @@ Status writePartSet(const fs::path& dir, cadgen::PartSet& set) {
     cadgen::GeneratedPart& part = set.parts[i];
     PartRecord& record = set.manifest.parts[i];
     record.file.clear();
-    if (!record.gate.passed()) continue;  // never written as a final file
     const fs::path stl = fs::path("parts") / (record.name + ".stl");
+    const fs::path rejected = dir / "rejected" / (record.name + ".stl");
+    if (!record.gate.passed()) {
+      // Never written as a final file; kept under rejected/ so the cause can be looked at
+      // (`exofit check rejected/NAME.stl` names where), and a stale printable file is removed.
+      fs::remove(dir / stl, ec);
+      fs::create_directories(rejected.parent_path(), ec);
+      if (Status s = io::writeMesh(rejected, part.mesh); !s) return s;
+      continue;
+    }
+    fs::remove(rejected, ec);
     if (Status s = io::writeMesh(dir / stl, part.mesh); !s) return s;
     record.file = stl.generic_string();
     part.record.file = record.file;

@@ -90,8 +90,8 @@ TEST_F(ExoskeletonParts, BackPlateInnerRingAndRingClampsPassTheGate) {
 
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject A2 leaves the skin almost
 // tangentially at J2, and the clavicle and shoulder links' J2 bosses keep sub-millimetre slivers
-// there; the upper-arm and forearm links' strips still measure 2–2.6 mm at the rims of their
-// ramps and the wrist bracelet 2.76 mm at a strap slot's end. This acceptance test of issue 7
+// there (0.29 / 1.18 mm); the forearm link measures 2.61 mm at the rim of its ramp and the wrist
+// bracelet 2.76 mm at a strap slot's end. This acceptance test of issue 7
 // stays disabled until they hold 3 mm; exofit cadgen refuses to write those parts and names
 // the cause.
 TEST_F(ExoskeletonParts, DISABLED_EveryPartPassesTheGateAndTheFitCheck) {
