@@ -18,6 +18,7 @@ using openvdb::Coord;
 using LeafT = openvdb::FloatTree::LeafNodeType;
 constexpr int kLeaf = 8;    // voxels per leaf edge (OpenVDB's FloatTree leaf)
 constexpr int kBlock = 64;  // voxels per block edge of the first, coarser pass
+constexpr double kBandVoxels = 3.0;  // half-width of the narrow band kept in the level set
 
 int floorDiv(long long a, int b) { return static_cast<int>(std::floor(double(a) / b)); }
 
@@ -32,12 +33,19 @@ struct CubeClass {
 class Sampler {
  public:
   Sampler(const ImplicitSolid& solid, double voxel, double band)
-      : solid_(solid), voxel_(voxel), band_(band) {}
+      : solid_(solid), voxel_(voxel), band_(band), box_(samplingBox(solid.boundsMm, voxel)) {}
 
+  // The solid's value, or outside the sampling box L times the distance to the solid's bounds:
+  // the 64³ blocks and their leaves reach up to 64 voxels past the bounds, and a skin-fitted
+  // part's function is exact (uncached) there. The solid lies inside its bounds, so a value
+  // above L·ρ still means no surface within ρ (the sparse classification stays conservative),
+  // and it is positive, so no surface appears there.
   double at(const Coord& ijk) const {
+    const Eigen::Vector3d p(ijk.x() * voxel_, ijk.y() * voxel_, ijk.z() * voxel_);
+    if (!box_.contains(p))
+      return solid_.lipschitz * std::sqrt(solid_.boundsMm.squaredExteriorDistance(p));
     evaluations_.fetch_add(1, std::memory_order_relaxed);
-    return solid_.signedDistanceMm(
-        Eigen::Vector3d(ijk.x() * voxel_, ijk.y() * voxel_, ijk.z() * voxel_));
+    return solid_.signedDistanceMm(p);
   }
 
   CubeClass classify(const Coord& origin, int edge) const {
@@ -60,6 +68,7 @@ class Sampler {
  private:
   const ImplicitSolid& solid_;
   double voxel_, band_;
+  Eigen::AlignedBox3d box_;
   mutable std::atomic<long long> evaluations_{0};
 };
 
@@ -96,6 +105,13 @@ Mesh toMesh(const std::vector<openvdb::Vec3s>& points, const std::vector<openvdb
 
 }  // namespace
 
+Eigen::AlignedBox3d samplingBox(const Eigen::AlignedBox3d& boundsMm, double voxelMm) {
+  Eigen::AlignedBox3d box = boundsMm;
+  box.min().array() -= kBandVoxels * voxelMm + 2.0 * voxelMm;
+  box.max().array() += kBandVoxels * voxelMm + 2.0 * voxelMm;
+  return box;
+}
+
 Result<Mesh> meshImplicit(const ImplicitSolid& solid, const MeshingOptions& options,
                           MeshingReport* report) {
   const double h = options.voxelMm;
@@ -116,7 +132,7 @@ Result<Mesh> meshImplicit(const ImplicitSolid& solid, const MeshingOptions& opti
                             solid.boundsMm.sizes().z(), h));
   openvdb::initialize();
 
-  const double band = 3.0 * h;
+  const double band = kBandVoxels * h;
   Sampler sampler(solid, h, band);
   const Coord lo(int(std::floor(solid.boundsMm.min().x() / h)) - 3,
                  int(std::floor(solid.boundsMm.min().y() / h)) - 3,

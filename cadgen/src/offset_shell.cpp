@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "exofit/cadgen/offset_shell.h"
 
-#include "part_model.h"
-
 namespace exofit::cadgen {
 
 double modelledThicknessMm(const OffsetShellOptions& o) {
@@ -27,13 +25,14 @@ Result<Mesh> offsetShell(const SkinSurface& skin, const DistanceFunction& region
   Eigen::AlignedBox3d bounds = region ? regionBoundsMm.intersection(skinBox) : skinBox;
   if (bounds.isEmpty())
     return fail(ErrorCode::InvalidArgument, "the shell's region does not meet the skin");
-  const auto field = std::make_shared<SkinDistanceField>(skin, bounds, o.fieldSpacingMm);
+  const auto field = std::make_shared<SkinDistanceField>(
+      skin, samplingBox(bounds, o.meshing.voxelMm), o.fieldSpacingMm);
   const double g = o.clearanceMm;
   ImplicitSolid solid{.signedDistanceMm =
                           [field, region, g, w, r](const Eigen::Vector3d& p) {
                             const double d = field->signedDistanceMm(p);
                             if (!region) return layerDistance(d, g, w);
-                            const Eigen::Vector3d foot = detail::smoothFootprint(*field, p, d);
+                            const Eigen::Vector3d foot = field->smoothFootprintMm(p, d);
                             return shellValue(d, region(foot), g, w, r);
                           },
                       .boundsMm = bounds,

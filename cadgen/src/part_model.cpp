@@ -12,15 +12,6 @@
 
 namespace exofit::cadgen::detail {
 
-Vec smoothFootprint(const SkinDistanceField& field, const Vec& p, double d) {
-  Vec n;
-  for (int k = 0; k < 3; ++k)
-    n[k] = field.signedDistanceMm(p + kFootprintSmoothingMm * Vec::Unit(k)) -
-           field.signedDistanceMm(p - kFootprintSmoothingMm * Vec::Unit(k));
-  const double len = n.norm();
-  return len > 1e-9 ? Vec(p - d * n / len) : field.footprintMm(p);
-}
-
 namespace {
 
 // The values of a part's terms at a point: the union of its layer pieces (and the inner surface
@@ -41,7 +32,7 @@ double layerValue(const Vec& p, const SkinDistanceField* field,
   d = 0.0;
   if (!field) return value;
   d = field->signedDistanceMm(p);
-  const Vec foot = smoothFootprint(*field, p, d);
+  const Vec foot = field->smoothFootprintMm(p, d);
   double best = std::numeric_limits<double>::infinity();
   for (const LayerFunction& layer : layers) {
     const LayerSample s = layer(foot);
@@ -89,7 +80,8 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
   Result<Mesh> mesh = fail(ErrorCode::InvalidArgument, "not meshed");
   const bool needsField = !model.layers.empty() || !model.skinSolids.empty();
   for (int attempt = 0;; ++attempt) {
-    if (needsField) field = std::make_shared<SkinDistanceField>(skin, bounds);
+    if (needsField)
+      field = std::make_shared<SkinDistanceField>(skin, samplingBox(bounds, voxelMm));
     const ImplicitSolid solid{.signedDistanceMm =
                                   [=](const Vec& p) {
                                     double d = 0.0, inner = 0.0;

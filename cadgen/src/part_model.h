@@ -25,17 +25,6 @@ struct LayerSample {
 };
 using LayerFunction = std::function<LayerSample(const Vec& footprintMm)>;
 
-// Scale over which the skin normal that carries an outline from the skin to a point is averaged
-// (smoothFootprint): on a scan with 1 mm noise at 3.3–3.8 mm spacing the exact normal turns by
-// tens of degrees from one lattice cell to the next (docs/cadgen.md, stage 2).
-inline constexpr double kFootprintSmoothingMm = 4.0;
-
-// The footprint p − d·n̄ of a point at skin distance `d`, n̄ the field's gradient averaged over
-// ±kFootprintSmoothingMm (central differences). Unlike p − d·∇d (SkinDistanceField::footprintMm)
-// it is continuous across the lattice's cells and beyond the medial axis of small dents, so an
-// outline carried out along it gives a smooth rim on a rough scan.
-Vec smoothFootprint(const SkinDistanceField& field, const Vec& p, double d);
-
 struct PartModel {
   std::string name = {};
   std::string role = {};

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,8 +8,8 @@
 namespace exofit::cadgen {
 
 SkinDistanceField::SkinDistanceField(const SkinSurface& skin, const Eigen::AlignedBox3d& boxMm,
-                                     double spacingMm)
-    : skin_(skin), spacing_(spacingMm) {
+                                     double spacingMm, double smoothingMm)
+    : skin_(skin), spacing_(spacingMm), smoothing_(smoothingMm) {
   // The lattice is aligned to multiples of the spacing so that fields of neighbouring parts
   // agree node for node.
   // A box too large for the lattice at this spacing gets a coarser one (memory ≤ 256 MB).
@@ -25,6 +26,15 @@ SkinDistanceField::SkinDistanceField(const SkinSurface& skin, const Eigen::Align
   for (long long i = 0; i < n; ++i)
     values_[std::size_t(i)].store(std::numeric_limits<float>::quiet_NaN(),
                                   std::memory_order_relaxed);
+  if (smoothing_ > 0.0) {
+    // Half the averaging scale is fine enough for a normal averaged over it, and an eighth of
+    // the nodes of a 1 mm lattice for an averaging scale of 4 mm.
+    const double coarseSpacing = std::max(spacing_, 0.5 * smoothing_);
+    Eigen::AlignedBox3d grown = boxMm;
+    grown.min().array() -= smoothing_ + coarseSpacing;
+    grown.max().array() += smoothing_ + coarseSpacing;
+    coarse_ = std::make_unique<SkinDistanceField>(skin, grown, coarseSpacing, 0.0);
+  }
 }
 
 SkinDistanceField::~SkinDistanceField() = default;
@@ -42,7 +52,30 @@ double SkinDistanceField::node(long long i, long long j, long long k) const {
 }
 
 double SkinDistanceField::signedDistanceMm(const Eigen::Vector3d& p) const {
-  return distanceAndGradient(p).first;
+  const Eigen::Vector3d u = (p - origin_) / spacing_;
+  const long long i = static_cast<long long>(std::floor(u.x()));
+  const long long j = static_cast<long long>(std::floor(u.y()));
+  const long long k = static_cast<long long>(std::floor(u.z()));
+  if (i < 0 || j < 0 || k < 0 || i + 1 >= nx_ || j + 1 >= ny_ || k + 1 >= nz_)
+    return distanceAndGradient(p).first;
+  // Trilinear, reading only the nodes of non-zero weight: a point on a node (the corners the
+  // mesher classifies its blocks and leaves by, 8 voxels apart) costs one node, not eight.
+  const double t[3] = {u.x() - double(i), u.y() - double(j), u.z() - double(k)};
+  double value = 0.0;
+  for (int a = 0; a < 2; ++a) {
+    const double wa = a ? t[0] : 1.0 - t[0];
+    if (wa == 0.0) continue;
+    for (int b = 0; b < 2; ++b) {
+      const double wb = b ? t[1] : 1.0 - t[1];
+      if (wb == 0.0) continue;
+      for (int e = 0; e < 2; ++e) {
+        const double we = e ? t[2] : 1.0 - t[2];
+        if (we == 0.0) continue;
+        value += wa * wb * we * node(i + a, j + b, k + e);
+      }
+    }
+  }
+  return value;
 }
 
 std::pair<double, Eigen::Vector3d> SkinDistanceField::distanceAndGradient(
@@ -82,6 +115,16 @@ Eigen::Vector3d SkinDistanceField::footprintMm(const Eigen::Vector3d& p) const {
   const auto [d, g] = distanceAndGradient(p);
   const double len = g.norm();
   return len > 1e-9 ? Eigen::Vector3d(p - d * g / len) : p;
+}
+
+Eigen::Vector3d SkinDistanceField::smoothFootprintMm(const Eigen::Vector3d& p, double d) const {
+  if (!coarse_) return footprintMm(p);
+  Eigen::Vector3d n;
+  for (int k = 0; k < 3; ++k)
+    n[k] = coarse_->signedDistanceMm(p + smoothing_ * Eigen::Vector3d::Unit(k)) -
+           coarse_->signedDistanceMm(p - smoothing_ * Eigen::Vector3d::Unit(k));
+  const double len = n.norm();
+  return len > 1e-9 ? Eigen::Vector3d(p - d * n / len) : footprintMm(p);
 }
 
 }  // namespace exofit::cadgen

@@ -84,8 +84,10 @@ class SkinDistanceField {
  public:
   // A lattice over `boxMm`; a box with more than 64 M nodes at `spacingMm` gets a coarser
   // spacing (see spacingMm()).
+  // `smoothingMm` > 0 also keeps a companion lattice at half that spacing over the box grown by
+  // it, from which smoothFootprintMm reads the normal averaged over ±smoothingMm.
   SkinDistanceField(const SkinSurface& skin, const Eigen::AlignedBox3d& boxMm,
-                    double spacingMm = 1.0);
+                    double spacingMm = 1.0, double smoothingMm = 4.0);
   ~SkinDistanceField();
 
   // Interpolated signed distance; exact (uncached) outside the box.
@@ -96,7 +98,15 @@ class SkinDistanceField {
   // region evaluated there is a footprint on the skin extruded along its normals, so a shell's
   // rim meets its faces at right angles whatever the region's shape.
   Eigen::Vector3d footprintMm(const Eigen::Vector3d& pointMm) const;
-  long long exactQueries() const { return queries_.load(); }
+  // The footprint p − d·n̄ of a point at skin distance `d`, n̄ the skin normal averaged over
+  // ±smoothingMm (central differences of the companion lattice's distance). Unlike
+  // footprintMm it is continuous across the lattice's cells and does not swing with the noise of
+  // a rough scan, so an outline carried out along it gives a smooth rim (docs/cadgen.md). Falls
+  // back to footprintMm without a companion lattice or where n̄ vanishes.
+  Eigen::Vector3d smoothFootprintMm(const Eigen::Vector3d& pointMm, double d) const;
+  long long exactQueries() const {
+    return queries_.load() + (coarse_ ? coarse_->exactQueries() : 0);
+  }
   double spacingMm() const { return spacing_; }
 
  private:
@@ -106,6 +116,8 @@ class SkinDistanceField {
   double spacing_;
   long long nx_, ny_, nz_;
   std::unique_ptr<std::atomic<float>[]> values_;
+  double smoothing_ = 0.0;
+  std::unique_ptr<SkinDistanceField> coarse_;
   mutable std::atomic<long long> queries_{0};
 };
 
