@@ -25,15 +25,14 @@ Result<Mesh> offsetShell(const SkinSurface& skin, const DistanceFunction& region
   Eigen::AlignedBox3d bounds = region ? regionBoundsMm.intersection(skinBox) : skinBox;
   if (bounds.isEmpty())
     return fail(ErrorCode::InvalidArgument, "the shell's region does not meet the skin");
-  const auto field = std::make_shared<SkinDistanceField>(skin, bounds, o.fieldSpacingMm);
+  const auto field = std::make_shared<SkinDistanceField>(
+      skin, samplingBox(bounds, o.meshing.voxelMm), o.fieldSpacingMm);
   const double g = o.clearanceMm;
   ImplicitSolid solid{.signedDistanceMm =
                           [field, region, g, w, r](const Eigen::Vector3d& p) {
-                            const auto [d, grad] = field->distanceAndGradient(p);
+                            const double d = field->signedDistanceMm(p);
                             if (!region) return layerDistance(d, g, w);
-                            const double len = grad.norm();
-                            const Eigen::Vector3d foot =
-                                len > 1e-9 ? Eigen::Vector3d(p - d * grad / len) : p;
+                            const Eigen::Vector3d foot = field->smoothFootprintMm(p, d);
                             return shellValue(d, region(foot), g, w, r);
                           },
                       .boundsMm = bounds,
