@@ -5,16 +5,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
 
+#include "exofit/core/angles.h"
 #include "mannequin_measure.h"
 #include "mannequin_model_impl.h"
 
 namespace exofit::mannequin::detail {
 
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 // The armpit construction on the coronal silhouette, model frame (x lateral for the right arm).
 struct CoronalConstruction {
@@ -251,12 +249,12 @@ Status computeTruth(MannequinModel::Impl& impl) {
   t.dimensions = d;
 
   const MannequinPose& pose = o.pose;
-  t.pose["abduction_deg"] = pose.abductionRad * kDeg;
-  t.pose["elbow_flexion_deg"] = pose.elbowFlexionRad * kDeg;
-  t.pose["internal_rotation_deg"] = pose.internalRotationRad * kDeg;
+  t.pose["abduction_deg"] = degrees(pose.abductionRad);
+  t.pose["elbow_flexion_deg"] = degrees(pose.elbowFlexionRad);
+  t.pose["internal_rotation_deg"] = degrees(pose.internalRotationRad);
   t.pose["shoulder_flexion_deg"] = 0.0;
   t.pose["clavicle_elevation_deg"] =
-      std::atan2(arm.gh.z() - arm.sc.z(), arm.gh.x() - arm.sc.x()) * kDeg;
+      degrees(std::atan2(arm.gh.z() - arm.sc.z(), arm.gh.x() - arm.sc.x()));
 
   for (const ParameterKey& k : parameterKeys())
     t.parameters[std::string(k.key) + "_mm"] = m.*k.member;
