@@ -26,7 +26,9 @@
 // head cropped on a fair coin per scan) and handed to the landmark stage in metres on another
 // coin (the unit then inferred); without it, the body mesh itself after a random rigid
 // motion with per-vertex noise along the normals. Every scan is detected under every rule set
-// and P4 reading (the same scan for all of them).
+// and P4 reading (the same scan for all of them). Without --rules the one rule set is the
+// detector's default (humerus_axis/axes_crossing/forearm_axis) as changed by --gh, --elbow and
+// --wrist; `--rules spec` is the paper's (deltoid_midpoint/fold_line/section_centroid).
 // --noise levels are run on every body, then --sweep-noise levels on the bodies numbered below
 // --sweep-bodies.
 // --records appends every run (errors and the signed per-run line) to a JSON-lines file;
@@ -207,11 +209,11 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
-// One set of landmark rules (P4′, P11, P8).
+// One set of landmark rules (P4′, P11, P8); by default the detector's.
 struct RuleSet {
-  GhRule gh = GhRule::DeltoidMidpoint;
-  ElbowRule elbow = ElbowRule::FoldLine;
-  WristRule wrist = WristRule::SectionCentroid;
+  GhRule gh = LandmarkOptions{}.gh;
+  ElbowRule elbow = LandmarkOptions{}.elbow;
+  WristRule wrist = LandmarkOptions{}.wrist;
 };
 
 std::string ruleSetName(const RuleSet& r) {
@@ -220,7 +222,8 @@ std::string ruleSetName(const RuleSet& r) {
 
 // "spec", "candidate" or GH/ELBOW/WRIST rule names.
 std::optional<RuleSet> parseRuleSet(const std::string& text) {
-  if (text == "spec") return RuleSet{};
+  if (text == "spec")
+    return RuleSet{GhRule::DeltoidMidpoint, ElbowRule::FoldLine, WristRule::SectionCentroid};
   if (text == "candidate")
     return RuleSet{GhRule::HumerusAxis, ElbowRule::AxesCrossing, WristRule::ForearmAxis};
   const std::size_t a = text.find('/');

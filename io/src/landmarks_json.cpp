@@ -82,6 +82,10 @@ Result<LandmarkOptions> optionsFrom(const json& j) {
   o.p4 = *r4;
   o.l3 = *r3;
   o.axilla = *ra;
+  // Files written before the rule fields existed were made with the paper's rules.
+  o.gh = GhRule::DeltoidMidpoint;
+  o.elbow = ElbowRule::FoldLine;
+  o.wrist = WristRule::SectionCentroid;
   for (const Status& rule :
        {readRule(j, "gh_rule", parseGhRule, R"("deltoid_midpoint" or "humerus_axis")", o.gh),
         readRule(j, "elbow_rule", parseElbowRule, R"("fold_line" or "axes_crossing")", o.elbow),

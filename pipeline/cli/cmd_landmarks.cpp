@@ -167,6 +167,8 @@ void addLandmarksCommand(CLI::App& app, CommandRunner& runner) {
       "P1 (SC bulge), P2-P4 (coronal silhouette, [PM18] Fig. 5b), P5/P6/P4' (GH centre), P7\n"
       "(olecranon), P8 (wrist), P9/P10/P11 (elbow fold) and A1-A5 by the rules of\n"
       "docs/landmarks.md. Every landmark gets a confidence; a failure names the landmark.\n"
+      "P4', P11 and P8 follow by default the rules measured best (docs/accuracy.md); the\n"
+      "paper's rules: --gh deltoid_midpoint --elbow fold_line --wrist section_centroid.\n"
       "Output: LANDMARKS.json (docs/formats.md), coordinates in the scan's frame, mm.\n"
       "Corrections: --override FILE with hand-placed points (docs/formats.md); everything built\n"
       "on an overridden landmark is recomputed.\n"
@@ -198,19 +200,22 @@ void addLandmarksCommand(CLI::App& app, CommandRunner& runner) {
       ->check(CLI::IsMember({"anterior", "full"}))
       ->default_str("anterior");
   cmd->add_option("--gh", o->gh,
-                  "GH centre P4' on A2: deltoid_midpoint = middle of P5-P6 ([PM18]), "
-                  "humerus_axis = where the arm's fitted humeral axis meets A2 (docs/accuracy.md)")
-      ->check(CLI::IsMember({"deltoid_midpoint", "humerus_axis"}))
+                  "GH centre P4' on A2: humerus_axis = where the arm's fitted humeral axis "
+                  "meets A2 (default, measured better: docs/accuracy.md), deltoid_midpoint = "
+                  "middle of P5-P6 (the paper's rule, [PM18])")
+      ->check(CLI::IsMember({"humerus_axis", "deltoid_midpoint"}))
       ->default_str(o->gh);
   cmd->add_option("--elbow", o->elbow,
-                  "Elbow centre P11 on A3: fold_line = A3 x L6 through the fold corners "
-                  "([PM18]), axes_crossing = where the humerus and forearm axes meet")
-      ->check(CLI::IsMember({"fold_line", "axes_crossing"}))
+                  "Elbow centre P11 on A3: axes_crossing = where the humerus and forearm axes "
+                  "meet (default, measured better), fold_line = A3 x L6 through the fold "
+                  "corners (the paper's rule, [PM18])")
+      ->check(CLI::IsMember({"axes_crossing", "fold_line"}))
       ->default_str(o->elbow);
   cmd->add_option("--wrist", o->wrist,
-                  "Wrist centre P8 in the narrowest forearm section: section_centroid = its "
-                  "centroid, forearm_axis = where the fitted forearm axis crosses it")
-      ->check(CLI::IsMember({"section_centroid", "forearm_axis"}))
+                  "Wrist centre P8 in the narrowest forearm section: forearm_axis = where the "
+                  "fitted forearm axis crosses it (default, measured better or within 0.2 mm), "
+                  "section_centroid = its centroid")
+      ->check(CLI::IsMember({"forearm_axis", "section_centroid"}))
       ->default_str(o->wrist);
   cmd->add_option("--debug", o->debug, "Folder for the debug pictures (PNG)");
   addJsonFlag(*cmd, o->common);

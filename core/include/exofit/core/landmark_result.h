@@ -76,9 +76,9 @@ struct LandmarkOptions {
   P4Reading p4 = P4Reading::Vertical;    // which reading of the P4 sentence (docs/accuracy.md)
   L3Sense l3 = L3Sense::TowardShoulder;  // sense of the 45° turn of L2
   AxillaProjection axilla = AxillaProjection::Anterior;  // what the coronal silhouette shows
-  GhRule gh = GhRule::DeltoidMidpoint;                   // where P4′ lies on A2
-  ElbowRule elbow = ElbowRule::FoldLine;                 // how P11 is placed on A3
-  WristRule wrist = WristRule::SectionCentroid;          // where P8 lies in its section
+  GhRule gh = GhRule::HumerusAxis;                       // where P4′ lies on A2 (measured best)
+  ElbowRule elbow = ElbowRule::AxesCrossing;             // how P11 is placed on A3 (measured)
+  WristRule wrist = WristRule::ForearmAxis;              // where P8 lies in its section
   double sampleSpacingMm = 4.0;    // working resolution of the surface sample, mm
   double silhouettePixelMm = 1.0;  // pixel size of the coronal projection, mm
   double scDepthMm = 20.0;         // SC joint centre behind the P1 skin point along A1, mm
