@@ -213,7 +213,7 @@ void addLandmarksCommand(CLI::App& app, CommandRunner& runner) {
       ->default_str(o->elbow);
   cmd->add_option("--wrist", o->wrist,
                   "Wrist centre P8 in the narrowest forearm section: forearm_axis = where the "
-                  "fitted forearm axis crosses it (default, measured better or within 0.2 mm), "
+                  "fitted forearm axis crosses it (default, measured: docs/accuracy.md), "
                   "section_centroid = its centroid")
       ->check(CLI::IsMember({"forearm_axis", "section_centroid"}))
       ->default_str(o->wrist);
