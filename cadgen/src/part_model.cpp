@@ -31,10 +31,8 @@ double layerValue(const Vec& p, const SkinDistanceField* field,
   double value = std::numeric_limits<double>::infinity();
   d = 0.0;
   if (!field) return value;
-  const auto [dist, grad] = field->distanceAndGradient(p);
-  d = dist;
-  const double len = grad.norm();
-  const Vec foot = len > 1e-9 ? Vec(p - d * grad / len) : p;
+  d = field->signedDistanceMm(p);
+  const Vec foot = field->smoothFootprintMm(p, d);
   double best = std::numeric_limits<double>::infinity();
   for (const LayerFunction& layer : layers) {
     const LayerSample s = layer(foot);
@@ -82,7 +80,8 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
   Result<Mesh> mesh = fail(ErrorCode::InvalidArgument, "not meshed");
   const bool needsField = !model.layers.empty() || !model.skinSolids.empty();
   for (int attempt = 0;; ++attempt) {
-    if (needsField) field = std::make_shared<SkinDistanceField>(skin, bounds);
+    if (needsField)
+      field = std::make_shared<SkinDistanceField>(skin, samplingBox(bounds, voxelMm));
     const ImplicitSolid solid{.signedDistanceMm =
                                   [=](const Vec& p) {
                                     double d = 0.0, inner = 0.0;
@@ -138,8 +137,7 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
       for (double c : t.cutValues) cut = std::max(cut, -c);
       // The blends to bosses and rings (fillet radius) and the rounded rims of cuts, plus a
       // voxel, are joint hardware, not shell: the fit is measured away from them.
-      if (!(t.layer <= solid && t.layer >= cut) || solid < fillet + voxelMm ||
-          -cut < r + voxelMm)
+      if (!(t.layer <= solid && t.layer >= cut) || solid < fillet + voxelMm || -cut < r + voxelMm)
         return std::numeric_limits<double>::quiet_NaN();
       return t.innerMm;
     };

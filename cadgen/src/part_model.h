@@ -10,6 +10,7 @@
 
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/cadgen/sdf_primitives.h"
+#include "exofit/cadgen/skin_surface.h"
 
 namespace exofit::cadgen::detail {
 
