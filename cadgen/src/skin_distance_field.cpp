@@ -51,16 +51,24 @@ double SkinDistanceField::node(long long i, long long j, long long k) const {
   return v;
 }
 
-double SkinDistanceField::signedDistanceMm(const Eigen::Vector3d& p) const {
+std::optional<SkinDistanceField::Cell> SkinDistanceField::cellOf(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d u = (p - origin_) / spacing_;
   const long long i = static_cast<long long>(std::floor(u.x()));
   const long long j = static_cast<long long>(std::floor(u.y()));
   const long long k = static_cast<long long>(std::floor(u.z()));
-  if (i < 0 || j < 0 || k < 0 || i + 1 >= nx_ || j + 1 >= ny_ || k + 1 >= nz_)
-    return distanceAndGradient(p).first;
+  if (i < 0 || j < 0 || k < 0 || i + 1 >= nx_ || j + 1 >= ny_ || k + 1 >= nz_) return std::nullopt;
+  return Cell{i, j, k, u - Eigen::Vector3d(double(i), double(j), double(k))};
+}
+
+double SkinDistanceField::signedDistanceMm(const Eigen::Vector3d& p) const {
+  const std::optional<Cell> cell = cellOf(p);
+  if (!cell) {
+    queries_.fetch_add(1, std::memory_order_relaxed);
+    return skin_.signedDistanceMm(p);
+  }
+  const auto [i, j, k, t] = *cell;
   // Trilinear, reading only the nodes of non-zero weight: a point on a node (the corners the
   // mesher classifies its blocks and leaves by, 8 voxels apart) costs one node, not eight.
-  const double t[3] = {u.x() - double(i), u.y() - double(j), u.z() - double(k)};
   double value = 0.0;
   for (int a = 0; a < 2; ++a) {
     const double wa = a ? t[0] : 1.0 - t[0];
@@ -80,11 +88,8 @@ double SkinDistanceField::signedDistanceMm(const Eigen::Vector3d& p) const {
 
 std::pair<double, Eigen::Vector3d> SkinDistanceField::distanceAndGradient(
     const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d u = (p - origin_) / spacing_;
-  const long long i = static_cast<long long>(std::floor(u.x()));
-  const long long j = static_cast<long long>(std::floor(u.y()));
-  const long long k = static_cast<long long>(std::floor(u.z()));
-  if (i < 0 || j < 0 || k < 0 || i + 1 >= nx_ || j + 1 >= ny_ || k + 1 >= nz_) {
+  const std::optional<Cell> cell = cellOf(p);
+  if (!cell) {
     queries_.fetch_add(1, std::memory_order_relaxed);
     const double d = skin_.signedDistanceMm(p);
     const Eigen::Vector3d q = skin_.closestPointMm(p);
@@ -93,7 +98,8 @@ std::pair<double, Eigen::Vector3d> SkinDistanceField::distanceAndGradient(
                                   : Eigen::Vector3d::UnitZ();
     return {d, g};
   }
-  const double x = u.x() - double(i), y = u.y() - double(j), z = u.z() - double(k);
+  const long long i = cell->i, j = cell->j, k = cell->k;
+  const double x = cell->t.x(), y = cell->t.y(), z = cell->t.z();
   double c[2][2][2];
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b)

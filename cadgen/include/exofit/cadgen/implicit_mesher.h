@@ -35,9 +35,10 @@ struct MeshingReport {
 };
 
 // The box inside which meshImplicit evaluates the solid at `voxelMm`: its bounds grown by the
-// narrow band and two voxels. Outside it the mesher takes the distance to this box instead (a
-// valid bound, since the solid lies inside its bounds), so a function that is costly far from
-// its part (a skin distance, exact outside its lattice) is never called there.
+// narrow band and two voxels. Outside it the mesher takes the Lipschitz bound times the
+// distance to the bounds instead (a valid bound, since the solid lies inside its bounds), so a
+// function that is costly far from its part (a skin distance, exact outside its lattice) is
+// never called there.
 Eigen::AlignedBox3d samplingBox(const Eigen::AlignedBox3d& boundsMm, double voxelMm);
 
 // Meshes `solid` at `options.voxelMm`. Errors: InvalidArgument (voxel ≤ 0, empty or non-finite

@@ -84,8 +84,9 @@ class SkinDistanceField {
  public:
   // A lattice over `boxMm`; a box with more than 64 M nodes at `spacingMm` gets a coarser
   // spacing (see spacingMm()).
-  // `smoothingMm` > 0 also keeps a companion lattice at half that spacing over the box grown by
-  // it, from which smoothFootprintMm reads the normal averaged over ±smoothingMm.
+  // `smoothingMm` > 0 also keeps a companion lattice, spaced at half the smoothing scale, over
+  // the box grown by it, from which smoothFootprintMm reads the normal averaged over
+  // ±smoothingMm.
   SkinDistanceField(const SkinSurface& skin, const Eigen::AlignedBox3d& boxMm,
                     double spacingMm = 1.0, double smoothingMm = 4.0);
   ~SkinDistanceField();
@@ -110,6 +111,13 @@ class SkinDistanceField {
   double spacingMm() const { return spacing_; }
 
  private:
+  // The lattice cell holding a point (its lowest node and the point's fraction across it);
+  // nullopt outside the lattice.
+  struct Cell {
+    long long i, j, k;
+    Eigen::Vector3d t;
+  };
+  std::optional<Cell> cellOf(const Eigen::Vector3d& pointMm) const;
   double node(long long i, long long j, long long k) const;
   const SkinSurface& skin_;
   Eigen::Vector3d origin_ = {};
