@@ -7,6 +7,8 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "cgal_mesh.h"
@@ -65,18 +67,86 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
   const std::vector<Triangle> triangles = trianglesOf(mesh);
   Tree tree(triangles.begin(), triangles.end());
   tree.build();
+  // The surface normal at a face is taken over its neighbourhood (area-weighted, the faces
+  // sharing a vertex with it). A level-set mesher leaves sliver faces of a hundredth of a mm²
+  // whose own normal is set by rounding, tens of degrees off the surface's, and a ray along it
+  // leaves the wall obliquely (1.44 mm measured through a 4.4 mm ring wall, 0.32 mm through a
+  // 3.3 mm plate), so a sliver takes all its neighbours' normals. A face of ordinary size keeps
+  // the faces across a sharp edge (a box's sides, a knife edge) out of its average: those turn
+  // more than 60° from it.
+  const Eigen::Index vertexCount = mesh.vertexCount();
+  std::vector<Eigen::Vector3d> areaNormal(n);
+  std::vector<int> start(static_cast<std::size_t>(vertexCount) + 1, 0);
+  for (Eigen::Index i = 0; i < mesh.faceCount(); ++i) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(i, 0));
+    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(i, 1));
+    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(i, 2));
+    areaNormal[static_cast<std::size_t>(i)] = (b - a).cross(c - a);  // twice the area
+    for (int k = 0; k < 3; ++k) ++start[static_cast<std::size_t>(mesh.faces(i, k)) + 1];
+  }
+  for (std::size_t v = 0; v < static_cast<std::size_t>(vertexCount); ++v) start[v + 1] += start[v];
+  std::vector<int> facesAt(static_cast<std::size_t>(start.back()));
+  std::vector<int> filled(start.begin(), start.end() - 1);
+  for (Eigen::Index i = 0; i < mesh.faceCount(); ++i)
+    for (int k = 0; k < 3; ++k)
+      facesAt[static_cast<std::size_t>(filled[static_cast<std::size_t>(mesh.faces(i, k))]++)] =
+          static_cast<int>(i);
+  const double cos60 = 0.5;
+  // A sliver: less than a tenth of the median face's area (the mesher's faces are a voxel's
+  // size, its slivers a hundredth of it; a CAD mesh's small faces are not noise, and its median
+  // face is among them).
+  std::vector<double> areas(n);
+  for (std::size_t f = 0; f < n; ++f) areas[f] = areaNormal[f].norm();
+  std::nth_element(areas.begin(), areas.begin() + static_cast<std::ptrdiff_t>(n / 2), areas.end());
+  const double sliverArea = 0.1 * areas[n / 2];
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
     const Eigen::Index i = static_cast<Eigen::Index>(f);
     const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(i, 0));
     const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(i, 1));
     const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(i, 2));
-    const Eigen::Vector3d normal = (b - a).cross(c - a);
-    if (normal.norm() < 1e-14) return;
+    const Eigen::Vector3d own = areaNormal[f];
+    if (own.norm() < 1e-14) return;
+    const Eigen::Vector3d ownHat = own.normalized();
+    // Each neighbour once per shared vertex: the faces sharing an edge weigh double.
+    const bool sliver = own.norm() < sliverArea;
+    Eigen::Vector3d normal = own;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = static_cast<std::size_t>(mesh.faces(i, k));
+      for (int j = start[v]; j < start[v + 1]; ++j) {
+        const std::size_t g = static_cast<std::size_t>(facesAt[static_cast<std::size_t>(j)]);
+        const double len = areaNormal[g].norm();
+        if (g != f && len > 1e-14 && (sliver || areaNormal[g].dot(ownHat) > cos60 * len))
+          normal += areaNormal[g];
+      }
+    }
     const Eigen::Vector3d nHat = normal.normalized();
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
     out.wallMm[f] = rayLength(tree, triangles.begin(), f, centroid, -nHat);
     out.gapMm[f] = rayLength(tree, triangles.begin(), f, centroid, nHat);
   });
+  return out;
+}
+
+Mesh wallMap(const Mesh& mesh, const ThicknessSamples& thickness, double requiredMm) {
+  std::vector<double> thinnest(static_cast<std::size_t>(mesh.vertexCount()),
+                               std::numeric_limits<double>::infinity());
+  for (Eigen::Index f = 0; f < mesh.faceCount(); ++f) {
+    const double w = thickness.wallMm.at(static_cast<std::size_t>(f));
+    for (int k = 0; k < 3; ++k) {
+      double& t = thinnest[static_cast<std::size_t>(mesh.faces(f, k))];
+      t = std::min(t, w);
+    }
+  }
+  Mesh out = mesh;
+  out.colors.resize(mesh.vertexCount(), 3);
+  for (std::size_t v = 0; v < thinnest.size(); ++v) {
+    // 0 at half the requirement or below, 1 at the requirement: red → yellow → green.
+    const double s = std::clamp(2.0 * thinnest[v] / requiredMm - 1.0, 0.0, 1.0);
+    const double red = s < 0.5 ? 1.0 : 2.0 * (1.0 - s), green = s < 0.5 ? 2.0 * s : 1.0;
+    out.colors.row(static_cast<Eigen::Index>(v))
+        << static_cast<unsigned char>(std::lround(230 * red)),
+        static_cast<unsigned char>(std::lround(200 * green)), static_cast<unsigned char>(40);
+  }
   return out;
 }
 

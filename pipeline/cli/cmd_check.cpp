@@ -4,6 +4,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "exofit/cadgen/mesh_queries.h"
 #include "exofit/cadgen/part_gate.h"
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/parts_json.h"
@@ -17,10 +18,14 @@ struct CheckOptions {
   double minWallMm = 0.0;
   double printerResolutionMm = 0.4;
   std::string units = "mm";
+  std::string wallMap;
   CommonOptions common;
 };
 
 int runCheck(const CheckOptions& o) {
+  if (!o.wallMap.empty())
+    if (const Status s = refuseToOverwriteInput(o.path, o.wallMap); !s)
+      return reportError(s.error(), o.common);
   io::MeshReadOptions read;
   if (o.units != "auto") read.units = parseUnit(o.units);
   read.requireManifold = false;  // the gate reports non-manifold edges itself
@@ -30,12 +35,20 @@ int runCheck(const CheckOptions& o) {
   const GateReport gate = cadgen::gatePart(
       loaded->mesh, {.minWallMm = o.minWallMm, .printerResolutionMm = o.printerResolutionMm});
   const GateCheck* failure = gate.firstFailure();
+  if (!o.wallMap.empty()) {
+    const double required = o.minWallMm > 0.0 ? o.minWallMm : o.printerResolutionMm;
+    const Status written = io::writeMesh(
+        o.wallMap,
+        cadgen::wallMap(loaded->mesh, cadgen::measureThickness(loaded->mesh), required));
+    if (!written) return reportError(written.error(), o.common);
+  }
   if (o.common.json) {
     nlohmann::json doc = nlohmann::json::parse(io::gateToJson(gate));
     doc["status"] = gate.passed() ? "ok" : "failed";
     doc["file"] = o.path;
     doc["units"] = std::string(unitName(loaded->units.unit));
     doc["welded_vertices"] = loaded->weldedVertices;
+    if (!o.wallMap.empty()) doc["wall_map"] = o.wallMap;
     doc["cause"] = failure ? nlohmann::json(std::string(gateCriterionName(failure->criterion)))
                            : nlohmann::json(nullptr);
     printJson(doc);
@@ -44,6 +57,7 @@ int runCheck(const CheckOptions& o) {
                gate.volumeMm3 ? fmt::format("{:.3f} cm³", *gate.volumeMm3 / 1000.0)
                               : std::string("no enclosed volume"));
     fmt::print("{}", cadgen::gateText(gate));
+    if (!o.wallMap.empty()) fmt::print("wall map: {}\n", o.wallMap);
     if (failure)
       fmt::print("FAILED: {} — {}\n", gateCriterionName(failure->criterion), failure->detail);
     else
@@ -66,7 +80,9 @@ void addCheckCommand(CLI::App& app, CommandRunner& runner) {
       "--printer-resolution). A criterion that cannot be evaluated after an earlier failure is\n"
       "'skipped'. The mesh is read as mm unless --units says otherwise; STL vertices are welded.\n"
       "Exit codes: 0 printable, 4 a criterion failed (the cause is named), 3 unreadable file.\n"
-      "Example: exofit check out/parts/back_plate.stl --min-wall 3 --json");
+      "Example: exofit check out/parts/back_plate.stl --min-wall 3 --json\n"
+      "         exofit check out/rejected/shoulder_link.stl --min-wall 3 --wall-map walls.ply\n"
+      "         (open walls.ply in MeshLab or Blender: the red places are the thin walls)");
   cmd->add_option("part", o->path, "Mesh file to check")->required();
   cmd->add_option("--min-wall", o->minWallMm,
                   "Minimum wall thickness required, mm (0: report only)")
@@ -79,6 +95,14 @@ void addCheckCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--units", o->units, "Length unit of the file (STL stores none)")
       ->check(CLI::IsMember({"auto", "mm", "cm", "dm", "m"}))
       ->default_str("mm");
+  cmd->add_option("--wall-map", o->wallMap,
+                  "Also write this PLY: the part coloured by its walls (red at half of --min-wall "
+                  "or less, yellow, green at --min-wall and above; against --printer-resolution "
+                  "when no wall is requested)")
+      ->check([](const std::string& s) {
+        return s.size() > 4 && s.substr(s.size() - 4) == ".ply" ? std::string()
+                                                                 : std::string("must end in .ply");
+      });
   addJsonFlag(*cmd, o->common);
   cmd->callback([o, &runner] { runner = [o] { return runCheck(*o); }; });
 }

@@ -6,6 +6,7 @@
 
 #include "cli_runner.h"
 #include "exofit/core/error.h"
+#include "exofit/io/mesh_io.h"
 #include "test_files.h"
 
 namespace exofit {
@@ -63,6 +64,34 @@ TEST(Check, GoodBoxPassesEveryCriterion) {
   for (const auto& c : doc["checks"]) EXPECT_EQ(c["outcome"], "passed") << c.dump();
   EXPECT_NEAR(doc["min_wall_mm"].get<double>(), 20.0, 1e-6);
   EXPECT_NEAR(doc["volume_mm3"].get<double>(), 8000.0, 1e-6);
+}
+
+// --wall-map colours the part by its walls against --min-wall: the 0.3 mm plate is red
+// everywhere against 2 mm; the 20 mm box is green against 3 mm. The input is not touched.
+TEST(Check, WallMapColoursThinWallsRed) {
+  test::TempDir dir;
+  const std::string plate = fixture("plate_0p3mm_thin_wall.stl");
+  const auto thin = runCli({"check", plate, "--min-wall", "2", "--wall-map",
+                            (dir / "plate.ply").string(), "--json"});
+  EXPECT_EQ(thin.exitCode, kExitProcessing) << thin.out << thin.err;
+  EXPECT_EQ(nlohmann::json::parse(thin.out)["wall_map"], (dir / "plate.ply").string());
+  const auto box = runCli({"check", fixture("box_20mm.stl"), "--min-wall", "3", "--wall-map",
+                           (dir / "box.ply").string()});
+  EXPECT_EQ(box.exitCode, kExitOk) << box.out << box.err;
+  for (const auto& [name, red] : {std::pair{"plate.ply", true}, std::pair{"box.ply", false}}) {
+    const Result<io::LoadedMesh> map = io::readMesh(
+        dir / name, {.units = LengthUnit::Millimetre, .requireBodySize = false});
+    ASSERT_TRUE(map) << map.error().message;
+    ASSERT_EQ(map->mesh.colors.rows(), map->mesh.vertexCount());
+    for (Eigen::Index v = 0; v < map->mesh.colors.rows(); ++v) {
+      EXPECT_EQ(map->mesh.colors(v, 0), red ? 230 : 0) << name << " vertex " << v;
+      EXPECT_EQ(map->mesh.colors(v, 1), red ? 0 : 200) << name << " vertex " << v;
+    }
+  }
+  // A map must not overwrite the part it maps, nor be anything but PLY.
+  EXPECT_NE(runCli({"check", plate, "--wall-map", plate}).exitCode, kExitOk);
+  EXPECT_EQ(runCli({"check", plate, "--wall-map", (dir / "map.stl").string()}).exitCode,
+            kExitUsage);
 }
 
 TEST(Check, UnreadableInputExitsThree) {

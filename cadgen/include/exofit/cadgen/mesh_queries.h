@@ -15,6 +15,10 @@ namespace exofit::cadgen {
 
 // Per-face thickness of a closed, outward-oriented mesh, mm. wallMm[f]: along the inward normal
 // from the face's centroid to the first surface it meets (the material's thickness there);
+// the normal is the surface's there: the area-weighted normal of f and of the faces sharing a
+// vertex with it (those that turn less than 60° from f, unless f is a sliver of less than a
+// tenth of the median face's area), so that a sliver's skewed normal does not send the ray out
+// obliquely while sharp edges keep their faces' own normals;
 // gapMm[f]: along the outward normal to the first surface it meets (a slit or gap in the part).
 // +inf where the ray meets nothing.
 struct ThicknessSamples {
@@ -22,6 +26,11 @@ struct ThicknessSamples {
   std::vector<double> gapMm = {};
 };
 ThicknessSamples measureThickness(const Mesh& mesh);
+
+// `mesh` with per-vertex colours showing its walls against `requiredMm` (> 0): each vertex
+// takes the thinnest wall of its faces; red at half the requirement or less, through yellow, to
+// green at the requirement and above. Where to look when the gate reports a thin wall.
+Mesh wallMap(const Mesh& mesh, const ThicknessSamples& thickness, double requiredMm);
 
 // Pairs of faces that intersect other than along a shared edge or vertex (CGAL PMP, exact
 // predicates); nullopt when the faces do not form an edge-manifold, consistently oriented
