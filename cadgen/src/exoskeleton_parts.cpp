@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "exofit/cadgen/offset_shell.h"
 #include "exofit/cadgen/scissors_parts.h"
 #include "exofit/cadgen/sliding_ring.h"
 #include "joint_stack.h"
@@ -59,7 +60,7 @@ DistanceFunction boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec
 // centred on `centreDir`, corners rounded.
 LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
                         double widthMm, double coverageRad, double innerMm) {
-  return [=](const Vec& q) {
+  return [=](const Vec& q, const Vec&) {
     const double axial = std::abs((q - axisPoint).dot(axisDir)) - 0.5 * widthMm;
     const double around = wedgeDistance(q, axisPoint, axisDir, centreDir, 0.5 * coverageRad);
     return LayerSample{intersectRound(axial, around, 6.0), innerMm};
@@ -78,13 +79,23 @@ Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
   return g.norm() > 1e-9 ? Vec(g.normalized()) : fallback;
 }
 
-// Strap slots near both ends of a C-band: through the band, along the limb axis.
+// Strap slots near both ends of a C-band: through the band, along the limb axis. The web between
+// a slot and the band's end is `webMm` of skin arc: a fixed angle from the end left 1.25 mm on
+// the flat side of subject_a's wrist, where the skin is 20 mm from the axis.
 void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint,
                   const Vec& axisDir, const Vec& centreDir, double widthMm, double coverageRad,
-                  const DeviceDimensions& dims) {
+                  const DeviceDimensions& dims, double webMm) {
   const Vec side = axisDir.cross(centreDir);
-  const double at = 0.5 * coverageRad - 12.0 * pi / 180.0;
   for (double s : {-1.0, 1.0}) {
+    const double end = 0.5 * coverageRad;
+    const std::optional<Vec> rim =
+        skinAlong(skin, axisPoint, std::cos(end) * centreDir + s * std::sin(end) * side);
+    if (!rim) continue;
+    const Vec fromAxis = *rim - axisPoint;
+    const double rho = (fromAxis - fromAxis.dot(axisDir) * axisDir).norm();
+    if (!(rho > 1.0)) continue;
+    const double at = end - (webMm + 0.5 * dims.slotWidthMm) / rho;
+    if (at <= 0.0) continue;
     const Vec dir = std::cos(at) * centreDir + s * std::sin(at) * side;
     const std::optional<Vec> p = skinAlong(skin, axisPoint, dir);
     if (!p) continue;
@@ -121,6 +132,9 @@ struct Context {
   double g, w;
 };
 
+// The wall as modelled: w plus the meshing allowance.
+double modelledWall(const Context& c) { return modelledWallMm(c.w, c.o.voxelMm); }
+
 // The back plate's outline at a footprint (mm, < 0 on the plate): a rounded rectangle in the
 // lateral–superior plane around where A1 leaves the back, on the back only.
 DistanceFunction backPlateRegion(const Context& c, const Vec& b0) {
@@ -138,7 +152,7 @@ DistanceFunction backPlateRegion(const Context& c, const Vec& b0) {
 // the running gap, with a smooth step of slope ≤ 0.8 off the plate's outline.
 LayerFloor linkFloor(const Context& c, DistanceFunction plate) {
   const double g = c.g;
-  const double lift = c.w + 0.3 * c.o.voxelMm + c.o.runningGapMm;
+  const double lift = modelledWall(c) + c.o.runningGapMm;
   const double margin = 1.0, length = 1.5 * lift / 0.8;
   return [=](const Vec& q) {
     const double t = (plate(q) - margin) / length;
@@ -150,7 +164,7 @@ LayerFloor linkFloor(const Context& c, DistanceFunction plate) {
 // Half-width of a link's strip: wider than the bosses, so that a proximal boss's underside (at
 // mid-layer) lies within the strip even where its axis leaves the skin obliquely.
 double stripHalfWidth(const JointStack& j, const CadgenOptions& o) {
-  return j.bossRadiusMm + o.thicknessMm + 0.3 * o.voxelMm + 1.0;
+  return j.bossRadiusMm + modelledWallMm(o.thicknessMm, o.voxelMm) + 1.0;
 }
 
 // Arc the distal part's strip keeps at its joint's height before it may descend: beyond the
@@ -166,13 +180,19 @@ Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
   const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm;
   const double g = c.g;
   const DistanceFunction region = backPlateRegion(c, b0);
-  part.layers.push_back([=](const Vec& q) { return LayerSample{region(q), g}; });
+  part.layers.push_back([=](const Vec& q, const Vec&) { return LayerSample{region(q), g}; });
   addProximalBoss(part, j1, c.o);
   for (double s : {-1.0, 1.0}) {
     const Vec at = b0 + s * (hx - 14.0) * L;
-    if (const auto p = skinAlong(c.skin, at + 100.0 * A, -A))
-      part.cuts.push_back(
-          boxCut(*p, L, S, A, Vec(0.5 * d.slotWidthMm, 0.5 * d.slotLengthMm, 25.0)));
+    const auto p = skinAlong(c.skin, at + 100.0 * A, -A);
+    if (!p) continue;
+    // Through the plate along the skin's normal there (as the band slots): cut along A where the
+    // back curves away, the slot's walls met the plate obliquely (2.25 mm at its ends, 0.5 mm
+    // voxel, subject_a).
+    const Vec normal = skinNormal(c.skin, *p, -A);
+    const Vec across = (L - L.dot(normal) * normal).normalized();
+    part.cuts.push_back(boxCut(*p, across, normal.cross(across), normal,
+                               Vec(0.5 * d.slotWidthMm, 0.5 * d.slotLengthMm, 25.0)));
   }
   part.boundsMm = boxAround({b0 + hx * L + hy * S, b0 - hx * L - hy * S, b0 + hx * L - hy * S,
                              b0 - hx * L + hy * S, b0 + (j1.proximalTo + 3.0) * j1.station.outward},
@@ -264,7 +284,7 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   // meshing allowance plus the rounding of the hole's edges (the default 9 mm lug left 2.8 mm
   // around an M3 hole).
   ring.lugLengthMm = std::max(
-      ring.lugLengthMm, ring.boltHoleMm + 2.0 * (c.w + 0.3 * c.o.voxelMm + ring.edgeRadiusMm));
+      ring.lugLengthMm, ring.boltHoleMm + 2.0 * (modelledWall(c) + ring.edgeRadiusMm));
   const double zOuter = 0.5 * ring.outerWidthMm, zInner = 0.5 * innerRingWidthMm(ring);
   double ringSkinClearance = std::numeric_limits<double>::infinity();
   for (double z : {-zInner, -zOuter, 0.0, zOuter, zInner})
@@ -354,6 +374,8 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   const Vec sideF = perpendicular(s5->pointMm - elbow, fa);
   const DeviceDimensions& d = c.o.dimensions;
   const double coverage = d.cuffCoverageDeg * pi / 180.0;
+  // Twice the modelled wall: both edges of the web are rounded by half a wall.
+  const double slotWeb = 2.0 * modelledWall(c);
   {
     const Vec cuffCentre = elbow + d.forearmCuffAtFraction * forearmLength * fa;
     const Vec cuffTop = cuffCentre - (0.5 * d.forearmCuffWidthMm - 2.0) * fa;
@@ -371,7 +393,8 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
                                     floor));
     part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g));
     addDistalBoss(part, j5, c.o);
-    addBandSlots(part, c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, d);
+    addBandSlots(part, c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, d,
+                 slotWeb);
     std::vector<Vec> pts = bandSkinPoints(c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm);
     pts.push_back(s5->pointMm + j5.distalTo * s5->outward);
     pts.push_back(s5->pointMm);
@@ -387,7 +410,7 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     const Vec centre = wrist - 0.5 * d.wristBandWidthMm * fa;
     PartModel part{.name = "wrist_bracelet", .role = "wrist_bracelet"};
     part.layers.push_back(bandLayer(centre, fa, sideF, d.wristBandWidthMm, coverage, c.g));
-    addBandSlots(part, c.skin, centre, fa, sideF, d.wristBandWidthMm, coverage, d);
+    addBandSlots(part, c.skin, centre, fa, sideF, d.wristBandWidthMm, coverage, d, slotWeb);
     part.boundsMm =
         boxAround(bandSkinPoints(c.skin, centre, fa, sideF, d.wristBandWidthMm), c.g + c.w + 8.0);
     part.skinFitted = true;

@@ -8,6 +8,8 @@
 #include <limits>
 #include <numbers>
 
+#include "exofit/cadgen/offset_shell.h"
+
 namespace exofit::cadgen::detail {
 
 BodyDirections bodyDirections(const PartLayout& l) {
@@ -69,7 +71,7 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
   j.pin = o.bearing == "pin";
   // The boss wall around a bore, and every floor, is the part's wall plus the meshing allowance
   // of the shells (offset_shell.h), so that the meshed wall still measures ≥ w.
-  const double wall = o.thicknessMm + 0.3 * o.voxelMm;
+  const double wall = modelledWallMm(o.thicknessMm, o.voxelMm);
   // Cut edges are rounded by half the modelled wall (part_model.cpp); the round at a bore's rim
   // eats into the wall around it, so the boss is that much wider (the back plate's J1 boss
   // measured 2.97 mm without it).
@@ -96,11 +98,15 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
   // would leave it obliquely wherever the axis is not normal to the skin, with a knife edge on
   // the acute side. Each floor keeps a full wall above the inner surface under it.
   j.proximalFrom = axialSpanOfLevel(skin, station, R, proximalLayerMm).lowest - 1.0;
-  const double holeFloor =
-      std::max(axialSpanOfLevel(skin, station, holeRadius, proximalLayerMm).highest + wall,
-               j.pin ? -std::numeric_limits<double>::infinity()
-                     : axialSpanOfLevel(skin, station, seatRadius, proximalLayerMm).highest + wall -
-                           holeDepth);
+  // The floor is a wall above the inner surface within a wall's width beyond the hole's edge:
+  // where the axis leaves the skin obliquely, the inner surface under the boss is oblique, and
+  // the wall from it to the floor's corner is measured along its normal (2.05 mm measured on
+  // subject_a's J2 with the floor set over the hole's own radius only).
+  const double holeFloor = std::max(
+      axialSpanOfLevel(skin, station, holeRadius + wall, proximalLayerMm).highest + wall,
+      j.pin ? -std::numeric_limits<double>::infinity()
+            : axialSpanOfLevel(skin, station, seatRadius + wall, proximalLayerMm).highest + wall -
+                  holeDepth);
   j.throughFrom = holeFloor;
   // The top face stands above the layer's outer surface around the bore's rounded rim, so the
   // bore opens through a face normal to the axis.
@@ -162,7 +168,7 @@ void addProximalBoss(PartModel& part, const JointStack& j, const CadgenOptions& 
   // The boss's underside is the middle of its layer: buried in the layer's wall, it never
   // meets the layer's inner surface at the acute angle an oblique axis would give.
   const double radius = j.bossRadiusMm, from = j.proximalFrom, to = j.proximalTo,
-               floor = j.proximalLayerMm + 0.5 * (o.thicknessMm + 0.3 * o.voxelMm);
+               floor = j.proximalLayerMm + 0.5 * modelledWallMm(o.thicknessMm, o.voxelMm);
   part.skinSolids.push_back([=](const Vec& x, double d) {
     return intersect(cappedCylinderDistance(x, p, dir, radius, from, to), floor - d);
   });
@@ -239,17 +245,54 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     lengthStart *= k;
     lengthEnd *= k;
   }
-  return [path = std::move(path), along = std::move(along), halfWidthMm, profile, floor, total,
-          riseStart, riseEnd, lengthStart, lengthEnd](const Vec& q) {
-    double best = std::numeric_limits<double>::infinity(), at = 0.0;
+  // The strip's coordinates are the point's own, not its footprint's: the arc (which drives the
+  // ramps) measured between the bisector planes of the path's vertices, and the width. Taken at
+  // the footprint, both jump where neighbouring points have distant footprints (over a hollow
+  // of the skin, at the heights a ramp or a joint stack reaches): a ramp that follows the jump
+  // has a step across the strip (2.2 mm walls on subject_a's upper-arm link, 3.3 mm modelled),
+  // a rim that follows it a fin. By projection on the nearest segment, the arc also jumps on the
+  // inner side of each bend of the path.
+  std::vector<Vec> bisector(path.size(), Vec::Zero());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Vec in = i > 0 ? Vec(path[i] - path[i - 1]) : Vec::Zero();
+    const Vec out = i + 1 < path.size() ? Vec(path[i + 1] - path[i]) : Vec::Zero();
+    Vec b = (in.norm() > 1e-9 ? Vec(in.normalized()) : Vec::Zero()) +
+            (out.norm() > 1e-9 ? Vec(out.normalized()) : Vec::Zero());
+    bisector[i] = b.norm() > 1e-9 ? Vec(b.normalized()) : Vec::Zero();
+  }
+  return [path = std::move(path), along = std::move(along), bisector = std::move(bisector),
+          halfWidthMm, profile, floor, total, riseStart, riseEnd, lengthStart,
+          lengthEnd](const Vec& q, const Vec& point) {
+    // best: the point's distance to the path; at: its arc, from the segment nearest to it whose
+    // slab between two bisector planes holds it (the fraction between the planes is continuous
+    // across each plane, where both neighbouring segments give the vertex's arc).
+    double best = std::numeric_limits<double>::infinity();
+    double nearest = std::numeric_limits<double>::infinity(), at = 0.0;
+    double nearestInSlab = std::numeric_limits<double>::infinity(), atInSlab = 0.0;
+    const std::size_t last = path.size() - 2;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const Vec e = path[i + 1] - path[i];
       const double len2 = e.squaredNorm();
-      const double t = len2 > 0.0 ? std::clamp((q - path[i]).dot(e) / len2, 0.0, 1.0) : 0.0;
-      const double d = (q - path[i] - t * e).norm();
-      if (d < best) best = d, at = along[i] + t * (along[i + 1] - along[i]);
+      auto onSegment = [&](const Vec& x) {
+        return len2 > 0.0 ? std::clamp((x - path[i]).dot(e) / len2, 0.0, 1.0) : 0.0;
+      };
+      const double t = onSegment(point);
+      const double d = (point - path[i] - t * e).norm();
+      best = std::min(best, d);
+      const double s0 = (point - path[i]).dot(bisector[i]);
+      const double s1 = (point - path[i + 1]).dot(bisector[i + 1]);
+      const double f = s0 - s1 > 1e-12 ? std::clamp(s0 / (s0 - s1), 0.0, 1.0) : t;
+      const double arc = along[i] + f * (along[i + 1] - along[i]);
+      if (d < nearest) nearest = d, at = arc;
+      const bool inSlab = (s0 >= 0.0 || i == 0) && (s1 <= 0.0 || i == last);
+      if (inSlab && d < nearestInSlab) nearestInSlab = d, atInSlab = arc;
     }
-    LayerSample out{best - halfWidthMm, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
+    if (std::isfinite(nearestInSlab)) at = atInSlab;
+    // The strip's half-width is measured across the skin below the point: its distance to the
+    // path (which lies on the skin) less its height above the skin.
+    const double height = (point - q).norm();
+    const double lateral = std::sqrt(std::max(0.0, best * best - height * height));
+    LayerSample out{lateral - halfWidthMm, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
     if (floor) {
       const auto [inner, slope] = floor(q);
       out.innerMm = inner, out.slope = slope;

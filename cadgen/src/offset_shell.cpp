@@ -5,7 +5,8 @@ namespace exofit::cadgen {
 
 double modelledThicknessMm(const OffsetShellOptions& o) {
   const double allowance =
-      o.meshingAllowanceMm >= 0.0 ? o.meshingAllowanceMm : 0.3 * o.meshing.voxelMm;
+      o.meshingAllowanceMm >= 0.0 ? o.meshingAllowanceMm
+                                  : kMeshingAllowancePerVoxel * o.meshing.voxelMm;
   return o.thicknessMm + allowance;
 }
 

@@ -35,7 +35,7 @@ double layerValue(const Vec& p, const SkinDistanceField* field,
   const Vec foot = field->smoothFootprintMm(p, d);
   double best = std::numeric_limits<double>::infinity();
   for (const LayerFunction& layer : layers) {
-    const LayerSample s = layer(foot);
+    const LayerSample s = layer(foot, p);
     value = std::min(value, slopedShellValue(d, s.region, s.innerMm, s.slope, w, r));
     if (s.region < best) best = s.region, innerMm = s.innerMm;
   }

@@ -16,14 +16,15 @@ namespace exofit::cadgen::detail {
 
 using Vec = Eigen::Vector3d;
 
-// A layer piece evaluated at a footprint on the skin: region value (< 0 inside) and the skin
-// distance of the piece's inner surface there.
+// A layer piece evaluated at a footprint on the skin (and at the point itself, for coordinates
+// that must not jump where neighbouring points have distant footprints): region value (< 0
+// inside) and the skin distance of the piece's inner surface there.
 struct LayerSample {
   double region = 1.0;
   double innerMm = 0.0;
   double slope = 0.0;  // |d innerMm / d arc length along the skin| (ramps between layers)
 };
-using LayerFunction = std::function<LayerSample(const Vec& footprintMm)>;
+using LayerFunction = std::function<LayerSample(const Vec& footprintMm, const Vec& pointMm)>;
 
 struct PartModel {
   std::string name = {};

@@ -23,8 +23,16 @@ struct OffsetShellOptions {
   MeshingOptions meshing = {};       // voxel size and repair
 };
 
+// The default meshing allowance, per mm of voxel: what a level-set mesh loses off a wall at its
+// rims, ramps and cut edges (docs/cadgen.md, "Walls").
+inline constexpr double kMeshingAllowancePerVoxel = 0.3;
+
 // The wall actually modelled: w plus the meshing allowance, mm.
 double modelledThicknessMm(const OffsetShellOptions& options);
+// The same for a requested wall and voxel with the default allowance.
+inline double modelledWallMm(double thicknessMm, double voxelMm) {
+  return thicknessMm + kMeshingAllowancePerVoxel * voxelMm;
+}
 // The rim radius actually used, mm.
 double borderRadiusMm(const OffsetShellOptions& options);
 
