@@ -18,14 +18,14 @@ struct OffsetShellOptions {
   double thicknessMm = 3.0;          // w: the requested wall
   double borderRadiusMm = -1.0;      // rounding of the rim; < 0: w/2 (a full round)
   double meshingAllowanceMm = -1.0;  // added to w so the meshed wall measures ≥ w;
-                                     // < 0: 0.3 × voxel (see docs/cadgen.md)
+                                     // < 0: kMeshingAllowancePerVoxel × voxel
   double fieldSpacingMm = 1.0;       // lattice spacing of the cached skin distance
   MeshingOptions meshing = {};       // voxel size and repair
 };
 
 // The default meshing allowance, per mm of voxel: what a level-set mesh loses off a wall at its
 // rims, ramps and cut edges (docs/cadgen.md, "Walls").
-inline constexpr double kMeshingAllowancePerVoxel = 0.3;
+inline constexpr double kMeshingAllowancePerVoxel = 0.6;
 
 // The wall actually modelled: w plus the meshing allowance, mm.
 double modelledThicknessMm(const OffsetShellOptions& options);
