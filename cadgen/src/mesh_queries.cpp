@@ -99,13 +99,18 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
   for (std::size_t f = 0; f < n; ++f) areas[f] = areaNormal[f].norm();
   std::nth_element(areas.begin(), areas.begin() + static_cast<std::ptrdiff_t>(n / 2), areas.end());
   const double sliverArea = 0.1 * areas[n / 2];
+  // A face of a thousandth of the median's area or less covers no surface to speak of; its
+  // centroid is in effect a vertex of its neighbours, which are measured at their own centroids
+  // (subject_a's bracelet had one such face, 0.0003 mm², measuring 2.74 mm among neighbours of
+  // ≥ 3.35 mm). It is not measured (+inf), like a face of zero area.
+  const double negligibleArea = 1e-3 * areas[n / 2];
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
     const Eigen::Index i = static_cast<Eigen::Index>(f);
     const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(i, 0));
     const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(i, 1));
     const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(i, 2));
     const Eigen::Vector3d own = areaNormal[f];
-    if (own.norm() < 1e-14) return;
+    if (own.norm() < 1e-14 || own.norm() <= negligibleArea) return;
     const Eigen::Vector3d ownHat = own.normalized();
     // Each neighbour once per shared vertex: the faces sharing an edge weigh double.
     const bool sliver = own.norm() < sliverArea;

@@ -89,11 +89,10 @@ TEST_F(ExoskeletonParts, BackPlateInnerRingAndRingClampsPassTheGate) {
 }
 
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject A2 leaves the skin almost
-// tangentially at J2, and the clavicle and shoulder links' J2 bosses keep sub-millimetre slivers
-// there (0.29 / 1.18 mm); the forearm link measures 2.61 mm at the rim of its ramp and the wrist
-// bracelet 2.76 mm at a strap slot's end. This acceptance test of issue 7
-// stays disabled until they hold 3 mm; exofit cadgen refuses to write those parts and names
-// the cause.
+// tangentially at J2: the clavicle link keeps a 0.23 mm sliver at its J2 boss and the shoulder
+// link's J2 boss stands apart from its strip (two pieces). The other seven parts pass. This
+// acceptance test of issue 7 stays disabled until they do; exofit cadgen refuses to write
+// those parts and names the cause.
 TEST_F(ExoskeletonParts, DISABLED_EveryPartPassesTheGateAndTheFitCheck) {
   ASSERT_NE(set_, nullptr);
   std::vector<std::string> names;

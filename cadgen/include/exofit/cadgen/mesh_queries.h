@@ -18,7 +18,8 @@ namespace exofit::cadgen {
 // the normal is the surface's there: the area-weighted normal of f and of the faces sharing a
 // vertex with it (those that turn less than 60° from f, unless f is a sliver of less than a
 // tenth of the median face's area), so that a sliver's skewed normal does not send the ray out
-// obliquely while sharp edges keep their faces' own normals;
+// obliquely while sharp edges keep their faces' own normals; a face of a thousandth of the
+// median face's area or less is not measured (+inf);
 // gapMm[f]: along the outward normal to the first surface it meets (a slit or gap in the part).
 // +inf where the ray meets nothing.
 struct ThicknessSamples {
