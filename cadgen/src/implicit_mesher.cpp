@@ -134,12 +134,14 @@ Result<Mesh> meshImplicit(const ImplicitSolid& solid, const MeshingOptions& opti
 
   const double band = kBandVoxels * h;
   Sampler sampler(solid, h, band);
-  const Coord lo(int(std::floor(solid.boundsMm.min().x() / h)) - 3,
-                 int(std::floor(solid.boundsMm.min().y() / h)) - 3,
-                 int(std::floor(solid.boundsMm.min().z() / h)) - 3);
-  const Coord hi(int(std::ceil(solid.boundsMm.max().x() / h)) + 3,
-                 int(std::ceil(solid.boundsMm.max().y() / h)) + 3,
-                 int(std::ceil(solid.boundsMm.max().z() / h)) + 3);
+  // The voxels to sample: the bounds and the narrow band around them.
+  const int pad = static_cast<int>(kBandVoxels);
+  const Coord lo(int(std::floor(solid.boundsMm.min().x() / h)) - pad,
+                 int(std::floor(solid.boundsMm.min().y() / h)) - pad,
+                 int(std::floor(solid.boundsMm.min().z() / h)) - pad);
+  const Coord hi(int(std::ceil(solid.boundsMm.max().x() / h)) + pad,
+                 int(std::ceil(solid.boundsMm.max().y() / h)) + pad,
+                 int(std::ceil(solid.boundsMm.max().z() / h)) + pad);
 
   // Pass 1: 64³-voxel blocks. Pass 2: the 8³ leaves of near blocks. Pass 3: voxels of near leaves.
   const std::vector<Coord> blocks = cubesIn(lo, hi, kBlock);
