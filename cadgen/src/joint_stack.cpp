@@ -263,10 +263,9 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
   return [path = std::move(path), along = std::move(along), bisector = std::move(bisector),
           halfWidthMm, profile, floor, total, riseStart, riseEnd, lengthStart,
           lengthEnd](const Vec& q, const Vec& point) {
-    // best: the point's distance to the path; at: its arc, from the segment nearest to it whose
-    // slab between two bisector planes holds it (the fraction between the planes is continuous
-    // across each plane, where both neighbouring segments give the vertex's arc).
-    double best = std::numeric_limits<double>::infinity();
+    // nearest: the point's distance to the path; at: its arc, from the segment nearest to it
+    // whose slab between two bisector planes holds it (the fraction between the planes is
+    // continuous across each plane, where both neighbouring segments give the vertex's arc).
     double nearest = std::numeric_limits<double>::infinity(), at = 0.0;
     double nearestInSlab = std::numeric_limits<double>::infinity(), atInSlab = 0.0;
     const std::size_t last = path.size() - 2;
@@ -278,7 +277,6 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
       };
       const double t = onSegment(point);
       const double d = (point - path[i] - t * e).norm();
-      best = std::min(best, d);
       const double s0 = (point - path[i]).dot(bisector[i]);
       const double s1 = (point - path[i + 1]).dot(bisector[i + 1]);
       const double f = s0 - s1 > 1e-12 ? std::clamp(s0 / (s0 - s1), 0.0, 1.0) : t;
@@ -289,9 +287,10 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     }
     if (std::isfinite(nearestInSlab)) at = atInSlab;
     // The strip's half-width is measured across the skin below the point: its distance to the
-    // path (which lies on the skin) less its height above the skin.
+    // path (which lies on the skin) with its height above the skin taken out, √(distance² −
+    // height²) (on flat skin the horizontal distance, of gradient 1).
     const double height = (point - q).norm();
-    const double lateral = std::sqrt(std::max(0.0, best * best - height * height));
+    const double lateral = std::sqrt(std::max(0.0, nearest * nearest - height * height));
     LayerSample out{lateral - halfWidthMm, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
     if (floor) {
       const auto [inner, slope] = floor(q);
