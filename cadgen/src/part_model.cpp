@@ -2,7 +2,11 @@
 #include "part_model.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
+#include <atomic>
+#include <cmath>
+#include <functional>
 #include <limits>
 
 #include "exofit/cadgen/fit_check.h"
@@ -58,6 +62,46 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
   return t;
 }
 
+// Moves each vertex that lies on a cut's own surface (a bore's wall or floor, a slot's side)
+// onto that surface exactly: the mesher places it within a fraction of a voxel, which tilts a
+// 5 mm bearing seat by tenths of a degree (up to 0.77° at 1 mm on the synthetic subject,
+// against the 0.2° a precision fit needs). A vertex qualifies when one cut is within half a
+// voxel of it, every other cut is at least the cuts' rounding r away, and the uncut part lies
+// at least r deep, so the part's value there is exactly that cut's (subtractRound is exact
+// there); a cut is an exact signed distance (cylinders, boxes), so one step along its gradient
+// lands on it. The rounded mouth of a bore is left as meshed. Returns the number moved.
+long long snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
+                     const std::vector<DistanceFunction>& cuts, double r, double voxelMm) {
+  if (cuts.empty()) return 0;
+  std::atomic<long long> moved{0};
+  tbb::parallel_for(Eigen::Index(0), mesh.vertexCount(), [&](Eigen::Index v) {
+    const Vec p = mesh.vertices.row(v).transpose();
+    int nearest = -1;
+    double nearestValue = std::numeric_limits<double>::infinity(), others = nearestValue;
+    for (std::size_t k = 0; k < cuts.size(); ++k) {
+      const double c = cuts[k](p);
+      if (std::abs(c) < std::abs(nearestValue)) {
+        others = std::min(others, std::abs(nearestValue));
+        nearestValue = c, nearest = static_cast<int>(k);
+      } else {
+        others = std::min(others, std::abs(c));
+      }
+    }
+    if (nearest < 0 || std::abs(nearestValue) > 0.5 * voxelMm || others < r) return;
+    const DistanceFunction& cut = cuts[static_cast<std::size_t>(nearest)];
+    constexpr double h = 1e-4;
+    Vec gradient;
+    for (int k = 0; k < 3; ++k)
+      gradient[k] = (cut(p + h * Vec::Unit(k)) - cut(p - h * Vec::Unit(k))) / (2.0 * h);
+    if (!(gradient.norm() > 0.5)) return;  // an edge or corner of the cut: leave it
+    const Vec q = p - nearestValue * gradient.normalized();
+    if (std::abs(cut(q)) > 1e-6 || uncut(q) > -r) return;
+    mesh.vertices.row(v) = q.transpose();
+    moved.fetch_add(1, std::memory_order_relaxed);
+  });
+  return moved.load();
+}
+
 }  // namespace
 
 Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& skin,
@@ -77,19 +121,22 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
   // that reaches the box is therefore meshed again in a larger one.
   Eigen::AlignedBox3d bounds = model.boundsMm;
   std::shared_ptr<SkinDistanceField> field;
+  std::function<double(const Vec&)> uncut;  // the part before its cuts
   Result<Mesh> mesh = fail(ErrorCode::InvalidArgument, "not meshed");
   const bool needsField = !model.layers.empty() || !model.skinSolids.empty();
   for (int attempt = 0;; ++attempt) {
     if (needsField)
       field = std::make_shared<SkinDistanceField>(skin, samplingBox(bounds, voxelMm));
+    uncut = [=](const Vec& p) {
+      double d = 0.0, inner = 0.0;
+      double f = layerValue(p, field.get(), layers, w, r, d, inner);
+      for (const DistanceFunction& s : solids) f = uniteRound(f, s(p), fillet);
+      for (const auto& s : skinSolids) f = uniteRound(f, s(p, d), fillet);
+      return f;
+    };
     const ImplicitSolid solid{.signedDistanceMm =
                                   [=](const Vec& p) {
-                                    double d = 0.0, inner = 0.0;
-                                    double f = layerValue(p, field.get(), layers, w, r, d, inner);
-                                    for (const DistanceFunction& s : solids)
-                                      f = uniteRound(f, s(p), fillet);
-                                    for (const auto& s : skinSolids)
-                                      f = uniteRound(f, s(p, d), fillet);
+                                    double f = uncut(p);
                                     // Cut edges are rounded like the rims: a hole or slot that
                                     // leaves a surface obliquely would otherwise leave a knife edge
                                     // (a wall thinner than w) on one side.
@@ -115,6 +162,7 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
 
   GeneratedPart part;
   part.mesh = std::move(*mesh);
+  snapToCuts(part.mesh, uncut, cuts, r, voxelMm);
   PartRecord& rec = part.record;
   rec.name = model.name;
   rec.role = model.role;

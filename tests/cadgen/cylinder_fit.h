@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -22,6 +23,27 @@ struct CylinderFit {
 // Fits a cylinder to the vertices of `mesh` within `band` mm of the nominal cylinder (axis
 // through `seed` along unit `axis`, `radius`) and between axial coordinates z0 and z1 (from
 // seed). Gauss–Newton on the axis offset (2), tilt (2) and radius.
+// The start of the axial window of length `depth` that holds the most vertices within `band`
+// of `radius` about the axis through `seed` (where a bore of that depth lies).
+inline double densestAxialWindow(const Mesh& mesh, const Eigen::Vector3d& seed,
+                                 const Eigen::Vector3d& axis, double radius, double band,
+                                 double depth) {
+  std::vector<double> zs;
+  for (Eigen::Index i = 0; i < mesh.vertexCount(); ++i) {
+    const Eigen::Vector3d v = Eigen::Vector3d(mesh.vertices.row(i)) - seed;
+    const double z = v.dot(axis);
+    if (std::abs((v - z * axis).norm() - radius) < band) zs.push_back(z);
+  }
+  std::sort(zs.begin(), zs.end());
+  double bestStart = zs.empty() ? 0.0 : zs.front();
+  std::size_t best = 0;
+  for (std::size_t a = 0, b = 0; a < zs.size(); ++a) {
+    while (b < zs.size() && zs[b] <= zs[a] + depth) ++b;
+    if (b - a > best) best = b - a, bestStart = zs[a];
+  }
+  return bestStart;
+}
+
 inline CylinderFit fitBore(const Mesh& mesh, const Eigen::Vector3d& seed,
                            const Eigen::Vector3d& axis, double radius, double z0, double z1,
                            double band = 0.3) {

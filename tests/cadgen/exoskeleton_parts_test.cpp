@@ -115,8 +115,9 @@ TEST_F(ExoskeletonParts, DISABLED_EveryPartPassesTheGateAndTheFitCheck) {
   EXPECT_TRUE(set_->manifest.failures.empty()) << set_->manifest.failures.front();
 }
 
-// KNOWN GAP (docs/cadgen.md): at the test's 1 mm voxel four precision bores are off their axes
-// by 0.2–0.36 mm and 0.29–0.52° (the issue asks 0.1 mm and 0.2°).
+// KNOWN GAP (docs/cadgen.md): at the test's 1 mm voxel three precision bores are off their axes
+// by up to 0.12 mm and 0.24–0.51° (the issue asks 0.1 mm and 0.2°), from the unsnapped
+// vertices where a bore's wall starts to round into its mouth.
 TEST_F(ExoskeletonParts, DISABLED_BoresAreCoaxialWithTheirJointAxes) {
   ASSERT_NE(set_, nullptr);
   const cadgen::PartLayout& l = subject_->layout;
@@ -132,8 +133,13 @@ TEST_F(ExoskeletonParts, DISABLED_BoresAreCoaxialWithTheirJointAxes) {
       // … and the mesh's bore is a cylinder on that line: bearing seats and pin holes are
       // precision fits (0.1 mm, 0.2°); a shaft clearance hole is a free fit, a few mm long
       // between the seat's floor and the skin side, checked for position.
+      // The bore's wall is the run of mesh vertices at its radius that spans its depth along the
+      // axis; other surfaces that cross that radius (a boss's oblique underside, the rounding
+      // of the mouth) lie outside that run.
+      const double z0 = test::densestAxialWindow(p.mesh, b.axis.pointMm, b.axis.direction,
+                                                 0.5 * b.diameterMm, 0.25, b.depthMm);
       const test::CylinderFit fit = test::fitBore(p.mesh, b.axis.pointMm, b.axis.direction,
-                                                  0.5 * b.diameterMm, -1e9, 1e9, 0.25);
+                                                  0.5 * b.diameterMm, z0, z0 + b.depthMm, 0.25);
       const std::string what = p.record.name + " " + b.joint + " " + b.kind;
       ASSERT_GT(fit.samples, 20) << what;
       const bool precision = b.kind != "shaft_clearance";
