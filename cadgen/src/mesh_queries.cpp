@@ -101,8 +101,8 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
   const double sliverArea = 0.1 * areas[n / 2];
   // A face of a thousandth of the median's area or less covers no surface to speak of; its
   // centroid is in effect a vertex of its neighbours, which are measured at their own centroids
-  // (subject_a's bracelet had one such face, 0.0003 mm², measuring 2.74 mm among neighbours of
-  // ≥ 3.35 mm). It is not measured (+inf), like a face of zero area.
+  // (subject_a's bracelet had one such face, under 0.0005 mm², measuring 2.74 mm among
+  // neighbours of ≥ 3.35 mm). It is not measured (+inf), like a face of zero area.
   const double negligibleArea = 1e-3 * areas[n / 2];
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
     const Eigen::Index i = static_cast<Eigen::Index>(f);
