@@ -86,8 +86,8 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
                   const Vec& axisDir, const Vec& centreDir, double widthMm, double coverageRad,
                   const DeviceDimensions& dims, double webMm) {
   const Vec side = axisDir.cross(centreDir);
+  const double end = 0.5 * coverageRad;
   for (double s : {-1.0, 1.0}) {
-    const double end = 0.5 * coverageRad;
     const std::optional<Vec> rim =
         skinAlong(skin, axisPoint, std::cos(end) * centreDir + s * std::sin(end) * side);
     if (!rim) continue;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "exofit/cadgen/mesh_queries.h"
 #include "exofit/core/mesh_validation.h"
@@ -51,7 +52,7 @@ Thinnest thinnestOf(const std::vector<double>& values) {
 
 }  // namespace
 
-GateReport gatePart(const Mesh& mesh, const GateOptions& options) {
+GateReport gatePart(const Mesh& mesh, const GateOptions& options, ThicknessSamples* thickness) {
   GateReport r;
   const ValidationReport v = validateMesh(mesh);
   r.vertexCount = v.vertexCount;
@@ -154,7 +155,7 @@ GateReport gatePart(const Mesh& mesh, const GateOptions& options) {
     r.checks.push_back(skipped(C::PrinterResolution, "not evaluated: needs a valid closed solid"));
     return r;
   }
-  const ThicknessSamples t = measureThickness(mesh);
+  ThicknessSamples t = measureThickness(mesh);
   const Thinnest wall = thinnestOf(t.wallMm);
   const Thinnest gap = thinnestOf(t.gapMm);
   if (std::isfinite(wall.value)) r.minWallMm = wall.value;
@@ -203,6 +204,7 @@ GateReport gatePart(const Mesh& mesh, const GateOptions& options) {
                     r.thinFaces, isWall ? "it would not print" : "it would fuse shut"),
         thinnest, res));
   }
+  if (thickness) *thickness = std::move(t);
   return r;
 }
 

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
-#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -69,11 +68,10 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
 // voxel of it, every other cut is at least the cuts' rounding r away, and the uncut part lies
 // at least r deep, so the part's value there is exactly that cut's (subtractRound is exact
 // there); a cut is an exact signed distance (cylinders, boxes), so one step along its gradient
-// lands on it. The rounded mouth of a bore is left as meshed. Returns the number moved.
-long long snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
-                     const std::vector<DistanceFunction>& cuts, double r, double voxelMm) {
-  if (cuts.empty()) return 0;
-  std::atomic<long long> moved{0};
+// lands on it. The rounded mouth of a bore is left as meshed.
+void snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
+                const std::vector<DistanceFunction>& cuts, double r, double voxelMm) {
+  if (cuts.empty()) return;
   tbb::parallel_for(Eigen::Index(0), mesh.vertexCount(), [&](Eigen::Index v) {
     const Vec p = mesh.vertices.row(v).transpose();
     int nearest = -1;
@@ -97,9 +95,7 @@ long long snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
     const Vec q = p - nearestValue * gradient.normalized();
     if (std::abs(cut(q)) > 1e-6 || uncut(q) > -r) return;
     mesh.vertices.row(v) = q.transpose();
-    moved.fetch_add(1, std::memory_order_relaxed);
   });
-  return moved.load();
 }
 
 }  // namespace

@@ -32,14 +32,17 @@ int runCheck(const CheckOptions& o) {
   read.requireBodySize = false;  // parts are any size
   const Result<io::LoadedMesh> loaded = io::readMesh(o.path, read);
   if (!loaded) return reportError(loaded.error(), o.common);
+  cadgen::ThicknessSamples thickness;
   const GateReport gate = cadgen::gatePart(
-      loaded->mesh, {.minWallMm = o.minWallMm, .printerResolutionMm = o.printerResolutionMm});
+      loaded->mesh, {.minWallMm = o.minWallMm, .printerResolutionMm = o.printerResolutionMm},
+      &thickness);
   const GateCheck* failure = gate.firstFailure();
   if (!o.wallMap.empty()) {
+    // The gate measures walls only on a valid solid; the map shows them on any mesh.
+    if (thickness.wallMm.empty()) thickness = cadgen::measureThickness(loaded->mesh);
     const double required = o.minWallMm > 0.0 ? o.minWallMm : o.printerResolutionMm;
-    const Status written = io::writeMesh(
-        o.wallMap,
-        cadgen::wallMap(loaded->mesh, cadgen::measureThickness(loaded->mesh), required));
+    const Status written =
+        io::writeMesh(o.wallMap, cadgen::wallMap(loaded->mesh, thickness, required));
     if (!written) return reportError(written.error(), o.common);
   }
   if (o.common.json) {

@@ -20,9 +20,6 @@ struct CylinderFit {
   double rmsMm = 0.0;
 };
 
-// Fits a cylinder to the vertices of `mesh` within `band` mm of the nominal cylinder (axis
-// through `seed` along unit `axis`, `radius`) and between axial coordinates z0 and z1 (from
-// seed). Gauss–Newton on the axis offset (2), tilt (2) and radius.
 // The start of the axial window of length `depth` that holds the most vertices within `band`
 // of `radius` about the axis through `seed` (where a bore of that depth lies).
 inline double densestAxialWindow(const Mesh& mesh, const Eigen::Vector3d& seed,
@@ -44,6 +41,9 @@ inline double densestAxialWindow(const Mesh& mesh, const Eigen::Vector3d& seed,
   return bestStart;
 }
 
+// Fits a cylinder to the vertices of `mesh` within `band` mm of the nominal cylinder (axis
+// through `seed` along unit `axis`, `radius`) and between axial coordinates z0 and z1 (from
+// seed). Gauss–Newton on the axis offset (2), tilt (2) and radius.
 inline CylinderFit fitBore(const Mesh& mesh, const Eigen::Vector3d& seed,
                            const Eigen::Vector3d& axis, double radius, double z0, double z1,
                            double band = 0.3) {

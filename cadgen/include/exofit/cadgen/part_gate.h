@@ -6,6 +6,7 @@
 #pragma once
 
 #include "exofit/core/mesh.h"
+#include "exofit/cadgen/mesh_queries.h"
 #include "exofit/core/part_report.h"
 
 namespace exofit::cadgen {
@@ -16,8 +17,11 @@ struct GateOptions {
 };
 
 // Runs every criterion on `mesh` (mm). Never fails: a criterion that cannot be evaluated
-// because an earlier one failed is Skipped, and the report does not pass.
-GateReport gatePart(const Mesh& mesh, const GateOptions& options = {});
+// because an earlier one failed is Skipped, and the report does not pass. `thickness`, when
+// given, receives the per-face walls and gaps the wall criteria measured (left empty when the
+// mesh is not a valid solid and they were not measured).
+GateReport gatePart(const Mesh& mesh, const GateOptions& options = {},
+                    ThicknessSamples* thickness = nullptr);
 
 // One line per criterion, e.g. "  closed               passed  no boundary edge".
 std::string gateText(const GateReport& report);
