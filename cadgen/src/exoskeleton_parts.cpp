@@ -2,7 +2,9 @@
 #include "exofit/cadgen/exoskeleton_parts.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -421,6 +423,13 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
 
 }  // namespace
 
+const std::vector<std::string>& serialPartNames() {
+  static const std::vector<std::string> names{
+      "back_plate", "clavicle_link",    "shoulder_link", "upper_arm_link", "outer_ring_clamp",
+      "inner_ring", "inner_ring_clamp", "forearm_link",  "wrist_bracelet"};
+  return names;
+}
+
 Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
                               const CadgenOptions& o, const ProgressCallback& progress) {
   if (o.bearing != "pin") {
@@ -433,6 +442,18 @@ Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
   const Context c{skin, layout, o, bodyDirections(layout), o.clearanceMm, o.thicknessMm};
   Result<std::vector<PartModel>> models = serialParts(c);
   if (!models) return std::unexpected(models.error());
+  if (!o.onlyParts.empty()) {
+    std::vector<std::string> names;
+    for (const PartModel& m : *models) names.push_back(m.name);
+    for (const std::string& want : o.onlyParts)
+      if (std::find(names.begin(), names.end(), want) == names.end())
+        return fail(ErrorCode::InvalidArgument,
+                    fmt::format("no part named '{}'; the parts are {}", want,
+                                fmt::join(names, ", ")));
+    std::erase_if(*models, [&](const PartModel& m) {
+      return std::find(o.onlyParts.begin(), o.onlyParts.end(), m.name) == o.onlyParts.end();
+    });
+  }
 
   PartSet set;
   PartsManifest& m = set.manifest;

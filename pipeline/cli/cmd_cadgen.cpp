@@ -31,6 +31,7 @@ struct CadgenCliOptions {
   double ringPositionMm = 0.0;
   double ringClearanceMm = 3.0;
   bool gapMaps = false;
+  std::vector<std::string> only;
   CommonOptions common;
 };
 
@@ -76,6 +77,7 @@ int runCadgen(const CadgenCliOptions& o) {
   options.cadgen.material = *material;
   options.cadgen.bearing = o.bearing;
   options.cadgen.gapMaps = o.gapMaps;
+  options.cadgen.onlyParts = o.only;
   Result<cadgen::PartSet> set = pipeline::designParts(scan->mesh, *layout, options, progress);
   if (!set) return reportError(set.error(), o.common);
   if (Status s = writePartSet(o.out, *set); !s) return reportError(s.error(), o.common);
@@ -145,6 +147,11 @@ void addCadgenCommand(CLI::App& app, CommandRunner& runner) {
       ->check(CLI::Range(0.0, 40.0))
       ->default_str("3");
   cmd->add_flag("--gap-maps", o->gapMaps, "Also write parts/NAME_gap.ply coloured by the fit");
+  cmd->add_option("--only", o->only,
+                  "Build only these parts (names as in parts.json, e.g. shoulder_link); "
+                  "repeat or comma-separate")
+      ->delimiter(',')
+      ->check(CLI::IsMember(cadgen::serialPartNames()));
   addJsonFlag(*cmd, o->common);
   cmd->callback([o, params, truth, &runner] {
     if (params->count() + truth->count() == 0) throw CLI::RequiredError("--params or --truth");

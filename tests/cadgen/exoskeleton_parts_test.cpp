@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 #include "cylinder_fit.h"
@@ -152,6 +153,34 @@ TEST_F(ExoskeletonParts, DISABLED_BoresAreCoaxialWithTheirJointAxes) {
       ++checked;
     }
   EXPECT_GE(checked, 12);  // J1, J2, J4, J5: seat and shaft hole below, pin hole above
+}
+
+
+// --only: the named parts alone, each the same solid as in the whole set; a name that is not a
+// part is refused with the list of parts.
+TEST_F(ExoskeletonParts, OnlyPartsBuildsTheNamedPartsAloneAndRefusesAnUnknownName) {
+  Result<PartSet> one = generateParts(*skin_, subject_->layout,
+                                      {.voxelMm = 1.0, .onlyParts = {"outer_ring_clamp"}});
+  ASSERT_TRUE(one) << one.error().message;
+  ASSERT_EQ(one->parts.size(), 1u);
+  EXPECT_EQ(one->parts[0].record.name, "outer_ring_clamp");
+  const auto same = std::find_if(set_->parts.begin(), set_->parts.end(), [](const auto& p) {
+    return p.record.name == "outer_ring_clamp";
+  });
+  ASSERT_NE(same, set_->parts.end());
+  EXPECT_NEAR(one->parts[0].record.volumeCm3, same->record.volumeCm3, 1e-9);
+  EXPECT_EQ(one->parts[0].mesh.faceCount(), same->mesh.faceCount());
+
+  std::vector<std::string> names;
+  for (const GeneratedPart& p : set_->parts) names.push_back(p.record.name);
+  EXPECT_EQ(names, serialPartNames());
+
+  Result<PartSet> none =
+      generateParts(*skin_, subject_->layout, {.voxelMm = 1.0, .onlyParts = {"elbow_pad"}});
+  ASSERT_FALSE(none);
+  EXPECT_EQ(none.error().code, ErrorCode::InvalidArgument);
+  EXPECT_NE(none.error().message.find("elbow_pad"), std::string::npos) << none.error().message;
+  EXPECT_NE(none.error().message.find("shoulder_link"), std::string::npos) << none.error().message;
 }
 
 }  // namespace

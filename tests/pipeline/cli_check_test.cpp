@@ -112,6 +112,14 @@ TEST(Cadgen, NeedsParamsOrTruthButNotBoth) {
             kExitBadInput);
 }
 
+TEST(Cadgen, OnlyAnUnknownPartIsAUsageErrorThatListsTheParts) {
+  const auto r = runCli({"cadgen", "--scan", fixture("box_20mm.stl"), "--truth", "t.json",
+                         "--out", "/tmp/never", "--only", "upper_arm_link,elbow_pad"});
+  EXPECT_EQ(r.exitCode, kExitUsage) << r.out << r.err;
+  EXPECT_NE(r.err.find("elbow_pad"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("wrist_bracelet"), std::string::npos) << r.err;
+}
+
 TEST(SsmOut, DesignTheFormulasForbidIsRefusedBeforeAnyPart) {
   const test::TempDir dir;
   const auto r = runCli({"ssm", "--alpha", "50", "--beta", "8", "--rhombi", "2", "--out",

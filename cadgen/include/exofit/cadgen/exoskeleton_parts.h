@@ -75,6 +75,8 @@ struct CadgenOptions {
   Material material = {};
   DeviceDimensions dimensions = {};
   bool gapMaps = false;  // also colour each fitted part's gap map
+  // Build only these parts (by name, e.g. "shoulder_link"); empty: all of them.
+  std::vector<std::string> onlyParts = {};
 };
 
 // One part: its mesh (scan frame, mm), its record for parts.json, optionally its gap map.
@@ -89,9 +91,13 @@ struct PartSet {
   PartsManifest manifest = {};  // everything but file names (the writer fills them)
 };
 
+// The names of the serial device's parts, in the order generateParts builds them.
+const std::vector<std::string>& serialPartNames();
+
 // Builds, gates and fit-checks every part. A part that fails its gate or fit is still returned
 // (with its report) so the caller can report it, and is listed in manifest.failures.
-// Errors: InvalidParameters (a bearing that does not fit, no ring position), LandmarkNotFound
+// Errors: InvalidParameters (a bearing that does not fit, no ring position), InvalidArgument (a
+// name in options.onlyParts that is not a part of the set), LandmarkNotFound
 // (an axis that does not meet the skin where its joint must sit), and meshing errors.
 Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
                               const CadgenOptions& options = {},
