@@ -117,8 +117,12 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
   // The distal layer clears the whole top face of the proximal boss by the running gap.
   const Vec u = station.outward.unitOrthogonal(), v = station.outward.cross(u);
   const Vec top = station.pointMm + j.proximalTo * station.outward;
+  // It is taken over the strip's width at the joint (R + wall + 1, stripHalfWidth), not the top
+  // face alone: where the skin falls away beyond the boss, a layer that clears only the top face
+  // dips below the distal boss's underside, and the boss's rim stands out of the strip as a lip
+  // (subject_b's shoulder link 2.17 mm → passes; subject_a's 0.57 → 1.61 mm at J2).
   double highest = skin.signedDistanceMm(top);
-  for (double rho : {0.5 * R, R})
+  for (double rho : {0.5 * R, R, R + wall + 1.0})
     for (int k = 0; k < 16; ++k) {
       const double a = 2.0 * std::numbers::pi * k / 16.0;
       highest =
@@ -246,25 +250,32 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     lengthEnd *= k;
   }
   // The strip's coordinates are the point's own, not its footprint's: the arc (which drives the
-  // ramps) measured between the bisector planes of the path's vertices, and the width. Taken at
+  // ramps) measured between planes through the path's vertices, and the width. Taken at
   // the footprint, both jump where neighbouring points have distant footprints (over a hollow
   // of the skin, at the heights a ramp or a joint stack reaches): a ramp that follows the jump
   // has a step across the strip (2.2 mm walls on subject_a's upper-arm link, 3.3 mm modelled),
   // a rim that follows it a fin. By projection on the nearest segment, the arc also jumps on the
   // inner side of each bend of the path.
-  std::vector<Vec> bisector(path.size(), Vec::Zero());
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const Vec in = i > 0 ? Vec(path[i] - path[i - 1]) : Vec::Zero();
-    const Vec out = i + 1 < path.size() ? Vec(path[i + 1] - path[i]) : Vec::Zero();
-    Vec b = (in.norm() > 1e-9 ? Vec(in.normalized()) : Vec::Zero()) +
-            (out.norm() > 1e-9 ? Vec(out.normalized()) : Vec::Zero());
-    bisector[i] = b.norm() > 1e-9 ? Vec(b.normalized()) : Vec::Zero();
+  // The planes' normals are the path's chord over ±kPlaneWindowMm of arc, not the bisectors of
+  // neighbouring segments: where the skin path zigzags over a bump, neighbouring bisector planes
+  // cross a few mm above the skin and the arc jumps there, a crease across the strip (subject_c's
+  // upper-arm link at the climb to the ring: 1.01 mm with bisectors, 2.46 with a ±20 mm chord,
+  // 2.89 with ±40 mm; its inner ring 2.07 → 2.97).
+  constexpr double kPlaneWindowMm = 40.0;
+  std::vector<Vec> plane(path.size(), Vec::Zero());
+  for (std::size_t i = 0, lo = 0, hi = 0; i < path.size(); ++i) {
+    while (along[lo] < along[i] - kPlaneWindowMm) ++lo;
+    while (hi + 1 < path.size() && along[hi + 1] <= along[i] + kPlaneWindowMm) ++hi;
+    const std::size_t a = std::min(lo, i > 0 ? i - 1 : i);
+    const std::size_t b = std::max(hi, std::min(i + 1, path.size() - 1));
+    const Vec chord = path[b] - path[a];
+    plane[i] = chord.norm() > 1e-9 ? Vec(chord.normalized()) : Vec::Zero();
   }
-  return [path = std::move(path), along = std::move(along), bisector = std::move(bisector),
+  return [path = std::move(path), along = std::move(along), plane = std::move(plane),
           halfWidthMm, profile, floor, total, riseStart, riseEnd, lengthStart,
           lengthEnd](const Vec& q, const Vec& point) {
     // nearest: the point's distance to the path; at: its arc, from the segment nearest to it
-    // whose slab between two bisector planes holds it (the fraction between the planes is
+    // whose slab between two of those planes holds it (the fraction between the planes is
     // continuous across each plane, where both neighbouring segments give the vertex's arc).
     double nearest = std::numeric_limits<double>::infinity(), at = 0.0;
     double nearestInSlab = std::numeric_limits<double>::infinity(), atInSlab = 0.0;
@@ -277,8 +288,8 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
       };
       const double t = onSegment(point);
       const double d = (point - path[i] - t * e).norm();
-      const double s0 = (point - path[i]).dot(bisector[i]);
-      const double s1 = (point - path[i + 1]).dot(bisector[i + 1]);
+      const double s0 = (point - path[i]).dot(plane[i]);
+      const double s1 = (point - path[i + 1]).dot(plane[i + 1]);
       const double f = s0 - s1 > 1e-12 ? std::clamp(s0 / (s0 - s1), 0.0, 1.0) : t;
       const double arc = along[i] + f * (along[i + 1] - along[i]);
       if (d < nearest) nearest = d, at = arc;
