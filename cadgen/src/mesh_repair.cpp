@@ -32,14 +32,13 @@ FacePairs intersectingPairs(const SurfaceMesh& sm) {
 
 // Moves the vertices of the offending faces and their neighbours halfway to the mean of their
 // neighbours: a fold of a few voxels unfolds, the rest of the surface stays where it was.
-void relaxAround(SurfaceMesh& sm, const FacePairs& pairs) {
+void relaxAround(SurfaceMesh& sm, const std::vector<FaceIndex>& faces) {
   std::set<VertexIndex> involved;
-  for (const auto& [a, b] : pairs)
-    for (FaceIndex f : {a, b})
-      for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
-        involved.insert(v);
-        for (VertexIndex w : CGAL::vertices_around_target(sm.halfedge(v), sm)) involved.insert(w);
-      }
+  for (FaceIndex f : faces)
+    for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+      involved.insert(v);
+      for (VertexIndex w : CGAL::vertices_around_target(sm.halfedge(v), sm)) involved.insert(w);
+    }
   std::vector<std::pair<VertexIndex, Point>> moved;
   for (VertexIndex v : involved) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -53,6 +52,42 @@ void relaxAround(SurfaceMesh& sm, const FacePairs& pairs) {
     moved.emplace_back(v, toPoint(0.5 * p + 0.5 * mean / n));
   }
   for (const auto& [v, p] : moved) sm.point(v) = p;
+}
+
+std::vector<FaceIndex> facesOf(const FacePairs& pairs) {
+  std::vector<FaceIndex> faces;
+  for (const auto& [a, b] : pairs) faces.insert(faces.end(), {a, b});
+  return faces;
+}
+
+// Faces turned more than 60° from the area-weighted normal of the faces around them (those
+// sharing a vertex): a crumple the mesher leaves where the level set is barely resolved, which
+// does not self-intersect but folds over by hundredths of a mm. Its faces' normals are then
+// tens of degrees off the surface: a wall measured along one left the wall obliquely (0.45 mm
+// in a 9.4 mm boss), a gap ray hit the fold's other side (0.03 mm). A sharp edge of 90° or more
+// keeps its faces: across it lies at most half of a face's neighbourhood.
+std::vector<FaceIndex> foldedFaces(const SurfaceMesh& sm) {
+  auto normalOf = [&](FaceIndex f) {
+    const auto h = sm.halfedge(f);
+    const Eigen::Vector3d a = toEigen(sm.point(sm.source(h)));
+    const Eigen::Vector3d b = toEigen(sm.point(sm.target(h)));
+    const Eigen::Vector3d c = toEigen(sm.point(sm.target(sm.next(h))));
+    return Eigen::Vector3d((b - a).cross(c - a));  // twice the area
+  };
+  std::vector<FaceIndex> folded;
+  for (FaceIndex f : sm.faces()) {
+    const Eigen::Vector3d own = normalOf(f);
+    if (own.norm() < 1e-14) continue;
+    std::set<FaceIndex> around;
+    for (VertexIndex v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+      for (FaceIndex g : CGAL::faces_around_target(sm.halfedge(v), sm))
+        if (g != f && g != SurfaceMesh::null_face()) around.insert(g);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (FaceIndex g : around) mean += normalOf(g);
+    if (mean.norm() < 1e-14) continue;
+    if (own.dot(mean) < 0.5 * own.norm() * mean.norm()) folded.push_back(f);
+  }
+  return folded;
 }
 
 long long removeSmallComponents(SurfaceMesh& sm) {
@@ -103,10 +138,18 @@ Result<Mesh> repairSolid(const Mesh& mesh, const RepairOptions& options, RepairR
   r.smallComponentsRemoved = removeSmallComponents(sm);
   sm.collect_garbage();
 
+  std::vector<FaceIndex> folded = foldedFaces(sm);
+  r.foldedFacesFound = static_cast<long long>(folded.size());
+  for (int round = 0; round < options.smoothingRounds && !folded.empty(); ++round) {
+    relaxAround(sm, folded);
+    folded = foldedFaces(sm);
+  }
+  r.foldedFacesLeft = static_cast<long long>(folded.size());
+
   FacePairs pairs = intersectingPairs(sm);
   r.selfIntersectionsFound = static_cast<long long>(pairs.size());
   for (int round = 0; round < options.smoothingRounds && !pairs.empty(); ++round) {
-    relaxAround(sm, pairs);
+    relaxAround(sm, facesOf(pairs));
     pairs = intersectingPairs(sm);
     r.smoothingRoundsUsed = round + 1;
   }

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
+#include "exofit/cadgen/mesh_repair.h"
 #include "exofit/cadgen/part_gate.h"
 #include "exofit/core/mesh_validation.h"
 
@@ -62,6 +64,29 @@ TEST(ImplicitMesher, IsDeterministic) {
   ASSERT_TRUE(a && b);
   EXPECT_EQ(a->vertices, b->vertices);
   EXPECT_EQ(a->faces, b->faces);
+}
+
+// A face turned more than 60° from its neighbourhood is a fold: the repair relaxes it back
+// toward the surface, and finds none on a clean sphere.
+TEST(RepairSolid, RelaxesAFoldedPatchAndLeavesACleanSurfaceAlone) {
+  const Result<Mesh> clean = meshImplicit(ball(10.0), {.voxelMm = 1.0});
+  ASSERT_TRUE(clean) << clean.error().message;
+  RepairReport untouched;
+  ASSERT_TRUE(repairSolid(*clean, {}, &untouched));
+  EXPECT_EQ(untouched.foldedFacesFound, 0);
+
+  Mesh pitted = *clean;  // one vertex pushed 4 mm in: its faces turn steeply, a narrow pit
+  const Eigen::Vector3d p = pitted.vertices.row(0).transpose();
+  pitted.vertices.row(0) = (p.normalized() * (p.norm() - 4.0)).transpose();
+  RepairReport report;
+  const Result<Mesh> repaired = repairSolid(pitted, {}, &report);
+  ASSERT_TRUE(repaired) << repaired.error().message;
+  EXPECT_GT(report.foldedFacesFound, 0);
+  EXPECT_EQ(report.foldedFacesLeft, 0);
+  double deepest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index v = 0; v < repaired->vertexCount(); ++v)
+    deepest = std::min(deepest, repaired->vertices.row(v).norm());
+  EXPECT_GT(deepest, p.norm() - 2.0) << "the pit was " << 4.0 << " mm deep";
 }
 
 TEST(ImplicitMesher, RefusesBadArguments) {

@@ -10,7 +10,7 @@
 namespace exofit::cadgen {
 
 struct RepairOptions {
-  int smoothingRounds = 6;           // local relaxation rounds tried on self-intersecting faces
+  int smoothingRounds = 6;  // local relaxation rounds tried on folded, then self-intersecting faces
   bool allowRemoveAndRefill = true;  // then CGAL's remove-and-refill of what remains
 };
 
@@ -22,6 +22,8 @@ struct RepairReport {
   long long selfIntersectionsFound = 0;  // intersecting face pairs before repair
   long long selfIntersectionsLeft = 0;   // after repair (0 when repaired)
   int smoothingRoundsUsed = 0;
+  long long foldedFacesFound = 0;  // turned > 60° from their neighbourhood, relaxed first
+  long long foldedFacesLeft = 0;
   bool removedAndRefilled = false;
   bool reoriented = false;               // faces flipped to point outward
   long long smallComponentsRemoved = 0;  // components of < 1 % of the largest's faces
