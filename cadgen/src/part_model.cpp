@@ -4,9 +4,12 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
+#include <vector>
 
 #include "exofit/cadgen/fit_check.h"
 #include "exofit/cadgen/implicit_mesher.h"
@@ -72,7 +75,10 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
 void snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
                 const std::vector<DistanceFunction>& cuts, double r, double voxelMm) {
   if (cuts.empty()) return;
-  tbb::parallel_for(Eigen::Index(0), mesh.vertexCount(), [&](Eigen::Index v) {
+  const Eigen::Index nv = mesh.vertexCount();
+  std::vector<Vec> target(static_cast<std::size_t>(nv));  // where each vertex would snap to
+  std::vector<char> moves(static_cast<std::size_t>(nv), 0);
+  tbb::parallel_for(Eigen::Index(0), nv, [&](Eigen::Index v) {
     const Vec p = mesh.vertices.row(v).transpose();
     int nearest = -1;
     double nearestValue = std::numeric_limits<double>::infinity(), others = nearestValue;
@@ -94,8 +100,47 @@ void snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
     if (!(gradient.norm() > 0.5)) return;  // an edge or corner of the cut: leave it
     const Vec q = p - nearestValue * gradient.normalized();
     if (std::abs(cut(q)) > 1e-6 || uncut(q) > -r) return;
-    mesh.vertices.row(v) = q.transpose();
+    target[static_cast<std::size_t>(v)] = q;
+    moves[static_cast<std::size_t>(v)] = 1;
   });
+  // A snap is kept only if it folds none of the vertex's faces, whichever of the face's other
+  // vertices snap too: no face turns by more than 30° or shrinks below a quarter of its area.
+  std::vector<std::vector<Eigen::Index>> facesAt(static_cast<std::size_t>(nv));
+  for (Eigen::Index f = 0; f < mesh.faceCount(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::size_t>(mesh.faces(f, k));
+      if (moves[v]) facesAt[v].push_back(f);
+    }
+  const double cos30 = std::cos(30.0 * std::numbers::pi / 180.0);
+  std::vector<char> refused(static_cast<std::size_t>(nv), 0);
+  tbb::parallel_for(Eigen::Index(0), nv, [&](Eigen::Index v) {
+    if (!moves[static_cast<std::size_t>(v)]) return;
+    auto at = [&](Eigen::Index w) { return Vec(mesh.vertices.row(w).transpose()); };
+    for (Eigen::Index f : facesAt[static_cast<std::size_t>(v)]) {
+      const std::array<Eigen::Index, 3> idx{mesh.faces(f, 0), mesh.faces(f, 1), mesh.faces(f, 2)};
+      const Vec before = (at(idx[1]) - at(idx[0])).cross(at(idx[2]) - at(idx[0]));
+      for (int combo = 0; combo < 8; ++combo) {
+        std::array<Vec, 3> q;
+        bool possible = true;
+        for (int k = 0; k < 3; ++k) {
+          const bool moved = (combo >> k) & 1;
+          if (idx[k] == v && !moved) possible = false;  // v snaps in every state considered
+          if (moved && !moves[static_cast<std::size_t>(idx[k])]) possible = false;
+          q[k] = moved ? target[static_cast<std::size_t>(idx[k])] : at(idx[k]);
+        }
+        if (!possible) continue;
+        const Vec after = (q[1] - q[0]).cross(q[2] - q[0]);
+        if (after.norm() < 0.25 * before.norm() ||
+            after.dot(before) < cos30 * after.norm() * before.norm()) {
+          refused[static_cast<std::size_t>(v)] = 1;
+          return;
+        }
+      }
+    }
+  });
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (moves[static_cast<std::size_t>(v)] && !refused[static_cast<std::size_t>(v)])
+      mesh.vertices.row(v) = target[static_cast<std::size_t>(v)].transpose();
 }
 
 }  // namespace
