@@ -31,13 +31,30 @@ std::optional<Vec> skinAlong(const SkinSurface& skin, const Vec& p, const Vec& o
   return origin - *hit * out;
 }
 
+// The skin nearest to `p` on the line through it along `out`: from a point inside the skin the
+// first crossing outward, from one outside the first crossing inward. On a limb this is the
+// limb's own skin: skinAlong's outermost point from 400 mm out is the torso's wherever the torso
+// lies beyond the limb along `out` (subject_c's flexed forearm points back at its chest, and its
+// forearm cuff came out with a second band, on the chest).
+std::optional<Vec> limbSkinAlong(const SkinSurface& skin, const Vec& p, const Vec& out) {
+  if (skin.signedDistanceMm(p) < 0.0) {
+    if (const std::optional<double> hit = skin.rayHitMm(p, out)) return p + *hit * out;
+  } else if (const std::optional<double> hit = skin.rayHitMm(p, -out)) {
+    return p - *hit * out;
+  }
+  return skinAlong(skin, p, out);
+}
+
+using SkinAlongFn = std::optional<Vec> (*)(const SkinSurface&, const Vec&, const Vec&);
+
 // Points on the skin along the straight line a → b, each pushed out along `out`.
 std::vector<Vec> straightSkinPath(const SkinSurface& skin, const Vec& a, const Vec& b,
-                                  const Vec& out, int samples = 20) {
+                                  const Vec& out, SkinAlongFn onSkin = skinAlong,
+                                  int samples = 20) {
   std::vector<Vec> path{a};
   for (int i = 1; i < samples; ++i) {
     const Vec q = a + (b - a) * (double(i) / samples);
-    if (const auto s = skinAlong(skin, q, out)) path.push_back(*s);
+    if (const auto s = onSkin(skin, q, out)) path.push_back(*s);
   }
   path.push_back(b);
   return path;
@@ -59,13 +76,17 @@ DistanceFunction boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec
 }
 
 // A C-shaped band around a limb axis, drawn on the skin: axial window, angular coverage
-// centred on `centreDir`, corners rounded.
+// centred on `centreDir`, corners rounded; only on skin within `limbRadiusMm` of the axis, so
+// that the slab and wedge do not also take in another body part that crosses them (the chest,
+// for a forearm flexed toward it).
 LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
-                        double widthMm, double coverageRad, double innerMm) {
+                        double widthMm, double coverageRad, double innerMm, double limbRadiusMm) {
   return [=](const Vec& q, const Vec&) {
-    const double axial = std::abs((q - axisPoint).dot(axisDir)) - 0.5 * widthMm;
+    const Vec v = q - axisPoint;
+    const double axial = std::abs(v.dot(axisDir)) - 0.5 * widthMm;
     const double around = wedgeDistance(q, axisPoint, axisDir, centreDir, 0.5 * coverageRad);
-    return LayerSample{intersectRound(axial, around, 6.0), innerMm};
+    const double radial = (v - v.dot(axisDir) * axisDir).norm() - limbRadiusMm;
+    return LayerSample{std::max(intersectRound(axial, around, 6.0), radial), innerMm};
   };
 }
 
@@ -91,7 +112,7 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
   const double end = 0.5 * coverageRad;
   for (double s : {-1.0, 1.0}) {
     const std::optional<Vec> rim =
-        skinAlong(skin, axisPoint, std::cos(end) * centreDir + s * std::sin(end) * side);
+        limbSkinAlong(skin, axisPoint, std::cos(end) * centreDir + s * std::sin(end) * side);
     if (!rim) continue;
     const Vec fromAxis = *rim - axisPoint;
     const double rho = (fromAxis - fromAxis.dot(axisDir) * axisDir).norm();
@@ -99,7 +120,7 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
     const double at = end - (webMm + 0.5 * dims.slotWidthMm) / rho;
     if (at <= 0.0) continue;
     const Vec dir = std::cos(at) * centreDir + s * std::sin(at) * side;
-    const std::optional<Vec> p = skinAlong(skin, axisPoint, dir);
+    const std::optional<Vec> p = limbSkinAlong(skin, axisPoint, dir);
     if (!p) continue;
     // The slot runs along the skin's normal there, not the radial direction: a limb is not a
     // circle, and a slot oblique to the band leaves a knife edge on one side.
@@ -121,9 +142,20 @@ std::vector<Vec> bandSkinPoints(const SkinSurface& skin, const Vec& axisPoint, c
     for (int k = 0; k < 24; ++k) {
       const double a = 2.0 * pi * k / 24.0;
       const Vec dir = std::cos(a) * centreDir + std::sin(a) * side;
-      if (const auto p = skinAlong(skin, axisPoint + z * axisDir, dir)) pts.push_back(*p);
+      if (const auto p = limbSkinAlong(skin, axisPoint + z * axisDir, dir)) pts.push_back(*p);
     }
   return pts;
+}
+
+// The band's reach from its axis: the farthest of its skin points, plus a margin for the skin
+// between the sampled directions.
+double limbRadiusOf(const std::vector<Vec>& skinPoints, const Vec& axisPoint, const Vec& axisDir) {
+  double r = 0.0;
+  for (const Vec& p : skinPoints) {
+    const Vec v = p - axisPoint;
+    r = std::max(r, (v - v.dot(axisDir) * axisDir).norm());
+  }
+  return r + 15.0;
 }
 
 struct Context {
@@ -304,13 +336,13 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
 
   {  // upper-arm link: J4 → outer ring, joined to half A of the outer ring
     const Vec ringTop = ring.centreMm - (zOuter + 2.0) * a3;
-    const std::optional<Vec> end = skinAlong(c.skin, ringTop, side4);
+    const std::optional<Vec> end = limbSkinAlong(c.skin, ringTop, side4);
     if (!end)
       return fail(ErrorCode::LandmarkNotFound, "no skin under the upper-arm link at the ring");
     const double radiusThere = (*end - ringTop).norm();
     const double endLayer = std::max(c.g, outerRingOuterRadiusMm(ring) - c.w - radiusThere);
     PartModel part{.name = "upper_arm_link", .role = "upper_arm_link"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s4->pointMm, *end, side4),
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s4->pointMm, *end, side4, limbSkinAlong),
                                     stripHalfWidth(j4, c.o),
                                     {.startMm = j4.distalLayerMm,
                                      .endMm = endLayer,
@@ -336,12 +368,12 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   }
   {  // inner cuff ring half A with the cuff link down to J5
     const Vec ringBottom = ring.centreMm + (zInner - 3.0) * a3;
-    const std::optional<Vec> start = skinAlong(c.skin, ringBottom, side5);
+    const std::optional<Vec> start = limbSkinAlong(c.skin, ringBottom, side5);
     if (!start) return fail(ErrorCode::LandmarkNotFound, "no skin under the cuff link at the ring");
     const double startLayer =
         std::max(c.g, ring.innerRadiusMm + 0.5 - (*start - ringBottom).norm());
     PartModel part{.name = "inner_ring", .role = "sliding_ring_inner_cuff"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5),
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5, limbSkinAlong),
                                     stripHalfWidth(j5, c.o),
                                     {.startMm = startLayer,
                                      .endMm = j5.proximalLayerMm,
@@ -381,11 +413,11 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   {
     const Vec cuffCentre = elbow + d.forearmCuffAtFraction * forearmLength * fa;
     const Vec cuffTop = cuffCentre - (0.5 * d.forearmCuffWidthMm - 2.0) * fa;
-    const std::optional<Vec> end = skinAlong(c.skin, cuffTop, sideF);
+    const std::optional<Vec> end = limbSkinAlong(c.skin, cuffTop, sideF);
     if (!end)
       return fail(ErrorCode::LandmarkNotFound, "no skin under the forearm link at the cuff");
     PartModel part{.name = "forearm_link", .role = "forearm_link_and_cuff"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s5->pointMm, *end, sideF),
+    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s5->pointMm, *end, sideF, limbSkinAlong),
                                     stripHalfWidth(j5, c.o),
                                     {.startMm = j5.distalLayerMm,
                                      .endMm = c.g,
@@ -393,11 +425,12 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
                                      .endBaseMm = floor(*end).first,
                                      .holdStartMm = holdOver(j5, c.o)},
                                     floor));
-    part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g));
+    std::vector<Vec> pts = bandSkinPoints(c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm);
+    part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g,
+                                    limbRadiusOf(pts, cuffCentre, fa)));
     addDistalBoss(part, j5, c.o);
     addBandSlots(part, c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, d,
                  slotWeb);
-    std::vector<Vec> pts = bandSkinPoints(c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm);
     pts.push_back(s5->pointMm + j5.distalTo * s5->outward);
     pts.push_back(s5->pointMm);
     part.boundsMm = boxAround(pts, j5.bossRadiusMm + j5.distalLayerMm + c.w + 6.0);
@@ -411,10 +444,11 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     // wrist flexion.
     const Vec centre = wrist - 0.5 * d.wristBandWidthMm * fa;
     PartModel part{.name = "wrist_bracelet", .role = "wrist_bracelet"};
-    part.layers.push_back(bandLayer(centre, fa, sideF, d.wristBandWidthMm, coverage, c.g));
+    const std::vector<Vec> pts = bandSkinPoints(c.skin, centre, fa, sideF, d.wristBandWidthMm);
+    part.layers.push_back(bandLayer(centre, fa, sideF, d.wristBandWidthMm, coverage, c.g,
+                                    limbRadiusOf(pts, centre, fa)));
     addBandSlots(part, c.skin, centre, fa, sideF, d.wristBandWidthMm, coverage, d, slotWeb);
-    part.boundsMm =
-        boxAround(bandSkinPoints(c.skin, centre, fa, sideF, d.wristBandWidthMm), c.g + c.w + 8.0);
+    part.boundsMm = boxAround(pts, c.g + c.w + 8.0);
     part.skinFitted = true;
     parts.push_back(std::move(part));
   }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <map>
 
 #include "cylinder_fit.h"
@@ -181,6 +182,37 @@ TEST_F(ExoskeletonParts, OnlyPartsBuildsTheNamedPartsAloneAndRefusesAnUnknownNam
   EXPECT_EQ(none.error().code, ErrorCode::InvalidArgument);
   EXPECT_NE(none.error().message.find("elbow_pad"), std::string::npos) << none.error().message;
   EXPECT_NE(none.error().message.find("shoulder_link"), std::string::npos) << none.error().message;
+}
+
+// The forearm cuff and the wrist bracelet stay on the forearm when another body part lies beside
+// it within the cuff's slab: subject_c's flexed forearm points back at its chest, and the
+// cuff's band, a slab and a wedge around the forearm axis, also covered the chest (a second
+// piece 300 mm away). Here a loose ball stands 28 mm off the forearm's skin on the side the
+// cuff is centred on.
+TEST(ExoskeletonPartsBesideAnotherBodyPart, ForearmCuffAndBraceletStayOnTheForearm) {
+  const test::SyntheticSubject plain = test::syntheticSubject();
+  const Eigen::Vector3d elbow = plain.layout.joints.elbowMm, wrist = plain.layout.joints.wristMm;
+  const Eigen::Vector3d fa = (wrist - elbow).normalized();
+  const Eigen::Vector3d a5 = plain.layout.axes.a5.direction.normalized();
+  const Eigen::Vector3d side = (a5 - a5.dot(fa) * fa).normalized();
+  const Eigen::Vector3d cuff = elbow + 0.55 * (wrist - elbow);
+  const double forearmRadius = 40.0 - 0.55 * 12.0, ballRadius = 28.0;
+  const test::LooseBall ball{cuff + (forearmRadius + 28.0 + ballRadius) * side, ballRadius};
+  const test::SyntheticSubject subject = test::syntheticSubject(3.0, {ball});
+  Result<SkinSurface> skin = buildSkinSurface(subject.skin);
+  ASSERT_TRUE(skin) << skin.error().message;
+  Result<PartSet> set = generateParts(
+      *skin, subject.layout, {.voxelMm = 1.0, .onlyParts = {"forearm_link", "wrist_bracelet"}});
+  ASSERT_TRUE(set) << set.error().message;
+  ASSERT_EQ(set->parts.size(), 2u);
+  for (const GeneratedPart& part : set->parts) {
+    EXPECT_EQ(part.record.gate.components, 1) << part.record.name;
+    // A band drawn on the ball would lie g … g + w off its surface.
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < part.mesh.vertexCount(); ++i)
+      nearest = std::min(nearest, (part.mesh.vertices.row(i).transpose() - ball.centreMm).norm());
+    EXPECT_GT(nearest, ballRadius + 10.0) << part.record.name;
+  }
 }
 
 }  // namespace

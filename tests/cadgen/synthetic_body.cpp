@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "synthetic_body.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -25,7 +26,7 @@ double smoothUnion(double a, double b, double k) {
 
 }  // namespace
 
-SyntheticSubject syntheticSubject(double voxelMm) {
+SyntheticSubject syntheticSubject(double voxelMm, const std::vector<LooseBall>& balls) {
   const double s = std::sin(35.0 * std::numbers::pi / 180.0),
                c = std::cos(35.0 * std::numbers::pi / 180.0);
   const Vec gh(185, 0, 460);
@@ -40,11 +41,17 @@ SyntheticSubject syntheticSubject(double voxelMm) {
     f = smoothUnion(f, (p - gh).norm() - 52.0, 25.0);
     f = smoothUnion(f, capsule(p, gh, elbow, 46, 40), 20.0);
     f = smoothUnion(f, capsule(p, elbow, wrist, 40, 28), 12.0);
+    for (const LooseBall& b : balls) f = std::min(f, (p - b.centreMm).norm() - b.radiusMm);
     return f;
   };
+  Eigen::AlignedBox3d bounds(Vec(-180, -120, 140), Vec(420, 300, 680));
+  for (const LooseBall& b : balls) {
+    bounds.extend(b.centreMm + Vec::Constant(b.radiusMm + 10.0));
+    bounds.extend(b.centreMm - Vec::Constant(b.radiusMm + 10.0));
+  }
   const Result<Mesh> mesh = cadgen::meshImplicit(
       {.signedDistanceMm = body,
-       .boundsMm = Eigen::AlignedBox3d(Vec(-180, -120, 140), Vec(420, 300, 680)),
+       .boundsMm = bounds,
        .lipschitz = 1.2},
       {.voxelMm = voxelMm});
   SyntheticSubject subject;

@@ -8,6 +8,8 @@
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/core/mesh.h"
 
+#include <vector>
+
 namespace exofit::test {
 
 struct SyntheticSubject {
@@ -15,7 +17,14 @@ struct SyntheticSubject {
   cadgen::PartLayout layout;     // axes, joints, t, ring position in the mesh frame
 };
 
-// Meshed at `voxelMm` (3 mm: ~80 k faces).
-SyntheticSubject syntheticSubject(double voxelMm = 3.0);
+// A ball beside the body, not joined to it: another body part in the scan (the chest, for a
+// forearm flexed toward it) that a part meant for a limb must leave alone.
+struct LooseBall {
+  Eigen::Vector3d centreMm;
+  double radiusMm = 0.0;
+};
+
+// Meshed at `voxelMm` (3 mm: ~80 k faces), with `balls` in the scan beside the body.
+SyntheticSubject syntheticSubject(double voxelMm = 3.0, const std::vector<LooseBall>& balls = {});
 
 }  // namespace exofit::test
