@@ -75,6 +75,18 @@ DistanceFunction boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec
   return [=](const Vec& p) { return boxDistance(p, centre, axes, half); };
 }
 
+// The outward skin normal at skin point `p` (central differences of the signed distance just
+// outside the skin); `fallback` where the difference vanishes.
+Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
+  const Vec q = p + 1.0 * fallback;
+  const double h = 0.5;
+  Vec g;
+  for (int k = 0; k < 3; ++k)
+    g[k] =
+        skin.signedDistanceMm(q + h * Vec::Unit(k)) - skin.signedDistanceMm(q - h * Vec::Unit(k));
+  return g.norm() > 1e-9 ? Vec(g.normalized()) : fallback;
+}
+
 // A C-shaped band around a limb axis, drawn on the skin: axial window, angular coverage
 // centred on `centreDir`, corners rounded; only on skin within `limbRadiusMm` of the axis, so
 // that the slab and wedge do not also take in another body part that crosses them (the chest,
@@ -90,47 +102,75 @@ LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& cen
   };
 }
 
-// The outward skin normal at skin point `p` (central differences of the signed distance just
-// outside the skin); `fallback` where the difference vanishes.
-Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
-  const Vec q = p + 1.0 * fallback;
-  const double h = 0.5;
-  Vec g;
-  for (int k = 0; k < 3; ++k)
-    g[k] =
-        skin.signedDistanceMm(q + h * Vec::Unit(k)) - skin.signedDistanceMm(q - h * Vec::Unit(k));
-  return g.norm() > 1e-9 ? Vec(g.normalized()) : fallback;
-}
-
 // Strap slots near both ends of a C-band: through the band, along the limb axis. The web between
 // a slot and the band's end is `webMm` of skin arc: a fixed angle from the end left 1.25 mm on
 // the flat side of subject_a's wrist, where the skin is 20 mm from the axis.
+// Each side wall of a slot contains the limb axis's direction and the skin's normal at that
+// wall's own rim, so it is square to the band there; one box along the normal at the slot's
+// middle met the band obliquely wherever the band curves under the slot (the corner of a
+// wrist's cross-section: 2.62 mm at a slot's rim on subject_b's bracelet). A hole in the band's
+// outline taken at the footprint, tried, distorts where the skin's curvature radius is below the
+// band's height (2.78 mm on subject_a's bracelet, at a corner of the wrist).
 void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint,
                   const Vec& axisDir, const Vec& centreDir, double widthMm, double coverageRad,
                   const DeviceDimensions& dims, double webMm) {
   const Vec side = axisDir.cross(centreDir);
   const double end = 0.5 * coverageRad;
+  const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
+  if (length <= 4.0) return;
+  auto towards = [&](double angle) { return Vec(std::cos(angle) * centreDir + std::sin(angle) * side); };
   for (double s : {-1.0, 1.0}) {
-    const std::optional<Vec> rim =
-        limbSkinAlong(skin, axisPoint, std::cos(end) * centreDir + s * std::sin(end) * side);
-    if (!rim) continue;
+    const char* which = s < 0 ? "first" : "second";
+    const std::optional<Vec> rim = limbSkinAlong(skin, axisPoint, towards(s * end));
+    if (!rim) {
+      part.notes.push_back(fmt::format("no {} strap slot: no skin at the band's end", which));
+      continue;
+    }
     const Vec fromAxis = *rim - axisPoint;
     const double rho = (fromAxis - fromAxis.dot(axisDir) * axisDir).norm();
-    if (!(rho > 1.0)) continue;
-    const double at = end - (webMm + 0.5 * dims.slotWidthMm) / rho;
-    if (at <= 0.0) continue;
-    const Vec dir = std::cos(at) * centreDir + s * std::sin(at) * side;
-    const std::optional<Vec> p = limbSkinAlong(skin, axisPoint, dir);
-    if (!p) continue;
-    // The slot runs along the skin's normal there, not the radial direction: a limb is not a
-    // circle, and a slot oblique to the band leaves a knife edge on one side.
-    const Vec normal = skinNormal(skin, *p, dir);
-    const Vec tangent = axisDir.cross(normal).normalized();
-    const Vec along = normal.cross(tangent).normalized();
-    const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
-    if (length <= 4.0) continue;
-    part.cuts.push_back(
-        boxCut(*p, along, tangent, normal, Vec(0.5 * length, 0.5 * dims.slotWidthMm, 20.0)));
+    const double at = rho > 1.0 ? end - (webMm + 0.5 * dims.slotWidthMm) / rho : 0.0;
+    if (at <= 0.0) {
+      part.notes.push_back(fmt::format(
+          "no {} strap slot: the skin at the band's end is {:.1f} mm from the axis, too "
+          "little arc for a slot and its web",
+          which, rho));
+      continue;
+    }
+    const std::optional<Vec> p = limbSkinAlong(skin, axisPoint, towards(s * at));
+    if (!p) {
+      part.notes.push_back(fmt::format("no {} strap slot: no skin under it", which));
+      continue;
+    }
+    const Vec normal = skinNormal(skin, *p, towards(s * at));
+    const Vec fromP = *p - axisPoint;
+    const double rhoP = std::max(1.0, (fromP - fromP.dot(axisDir) * axisDir).norm());
+    // The two walls: planes through the rim points half a slot's width either side.
+    std::vector<std::pair<Vec, Vec>> walls;  // point on the wall, normal into the slot
+    for (double e : {-1.0, 1.0}) {
+      const double angle = s * at + e * 0.5 * dims.slotWidthMm / rhoP;
+      const std::optional<Vec> w = limbSkinAlong(skin, axisPoint, towards(angle));
+      if (!w) break;
+      Vec m = axisDir.cross(skinNormal(skin, *w, towards(angle))).normalized();
+      if ((*p - *w).dot(m) < 0.0) m = -m;
+      walls.emplace_back(*w, m);
+    }
+    if (walls.size() != 2) {
+      part.notes.push_back(fmt::format("no {} strap slot: no skin under one of its walls", which));
+      continue;
+    }
+    part.notes.push_back(fmt::format(
+        "{} strap slot {:.0f} × {:.0f} mm at ({:.1f}, {:.1f}, {:.1f}) mm, {:.0f}° from the band's "
+        "middle",
+        which, length, dims.slotWidthMm, p->x(), p->y(), p->z(), s * at * 180.0 / pi));
+    const Vec along = (axisDir - axisDir.dot(normal) * normal).normalized();
+    const Vec centre = *p;
+    const double halfLength = 0.5 * length, reach = 20.0;
+    part.cuts.push_back([=](const Vec& x) {
+      const Vec v = x - centre;
+      double inside = std::max(std::abs(v.dot(along)) - halfLength, std::abs(v.dot(normal)) - reach);
+      for (const auto& [w, m] : walls) inside = std::max(inside, -(x - w).dot(m));
+      return inside;
+    });
   }
 }
 
@@ -145,6 +185,29 @@ std::vector<Vec> bandSkinPoints(const SkinSurface& skin, const Vec& axisPoint, c
       if (const auto p = limbSkinAlong(skin, axisPoint + z * axisDir, dir)) pts.push_back(*p);
     }
   return pts;
+}
+
+// A band goes round its limb only if its axis runs inside the limb: a note (a failure, "FIT:")
+// when the axis point lies less than a third of the limb's mean radius inside the skin, where a
+// landmark on the axis (P8 for the wrist) is off the limb's centre.
+std::optional<std::string> offCentreNote(const SkinSurface& skin, const std::string& what,
+                                         const std::vector<Vec>& skinPoints, const Vec& axisPoint,
+                                         const Vec& axisDir, const std::string& landmarks) {
+  if (skinPoints.empty())
+    return fmt::format("FIT: no skin around the {}'s axis; check {}", what, landmarks);
+  double mean = 0.0;
+  for (const Vec& p : skinPoints) {
+    const Vec v = p - axisPoint;
+    mean += (v - v.dot(axisDir) * axisDir).norm();
+  }
+  mean /= double(skinPoints.size());
+  const double depth = -skin.signedDistanceMm(axisPoint);
+  if (depth >= mean / 3.0) return std::nullopt;
+  return fmt::format(
+      "FIT: the {}'s axis runs {:.1f} mm {} the skin where the limb is {:.0f} mm in mean radius: "
+      "{} off the limb's centre, so the {} does not go round the limb; check them (exofit "
+      "landmarks --debug) or override them",
+      what, std::abs(depth), depth >= 0.0 ? "inside" : "outside", mean, landmarks, what);
 }
 
 // The band's reach from its axis: the farthest of its skin points, plus a margin for the skin
@@ -431,6 +494,9 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     addDistalBoss(part, j5, c.o);
     addBandSlots(part, c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, d,
                  slotWeb);
+    if (auto note = offCentreNote(c.skin, "forearm cuff", pts, cuffCentre, fa,
+                                  "the elbow and wrist centres are"))
+      part.notes.push_back(*note);
     pts.push_back(s5->pointMm + j5.distalTo * s5->outward);
     pts.push_back(s5->pointMm);
     part.boundsMm = boxAround(pts, j5.bossRadiusMm + j5.distalLayerMm + c.w + 6.0);
@@ -448,6 +514,9 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     part.layers.push_back(bandLayer(centre, fa, sideF, d.wristBandWidthMm, coverage, c.g,
                                     limbRadiusOf(pts, centre, fa)));
     addBandSlots(part, c.skin, centre, fa, sideF, d.wristBandWidthMm, coverage, d, slotWeb);
+    if (auto note = offCentreNote(c.skin, "wrist bracelet", pts, centre, fa,
+                                  "the wrist centre P8 (and the elbow) are"))
+      part.notes.push_back(*note);
     part.boundsMm = boxAround(pts, c.g + c.w + 8.0);
     part.skinFitted = true;
     parts.push_back(std::move(part));
