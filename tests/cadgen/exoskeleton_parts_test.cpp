@@ -64,35 +64,36 @@ TEST_F(ExoskeletonParts, EveryPartIsAClosedOrientedManifoldWithoutSelfIntersecti
   }
 }
 
-// The back plate (a skin shell with strap slots and the J1 boss) and the inner cuff ring (ring
-// half, strip down to J5 on the skin, the J5 boss with its blind seat) pass the whole gate and
-// the fit check at the 1 mm voxel of `exofit design`; so do the ring's two clamp halves (rounded
-// edges, lugs long enough around their bolt holes).
-TEST_F(ExoskeletonParts, BackPlateInnerRingAndRingClampsPassTheGate) {
+// Every part but the shoulder link passes the whole gate with walls of at least w and the fit
+// check at the 1 mm voxel of `exofit design`: the back plate (skin shell, strap slots, J1 boss),
+// the clavicle link (down off the back plate to J2: its ramp off J1 used to hold it at the
+// plate's lift all the way, apart from the J2 boss, 1.11 mm), the upper-arm and forearm links,
+// the inner cuff ring, the bracelet and the ring's two clamp halves.
+TEST_F(ExoskeletonParts, EveryPartButTheShoulderLinkPassesTheGate) {
   ASSERT_NE(set_, nullptr);
   int found = 0;
   for (const GeneratedPart& p : set_->parts) {
     const PartRecord& r = p.record;
-    if (r.name != "back_plate" && r.name != "inner_ring" && r.name != "outer_ring_clamp" &&
-        r.name != "inner_ring_clamp")
-      continue;
+    if (r.name == "shoulder_link") continue;
     ++found;
     EXPECT_TRUE(r.gate.passed()) << r.name << "\n" << gateText(r.gate);
     ASSERT_TRUE(r.gate.minWallMm) << r.name;
     EXPECT_GE(*r.gate.minWallMm, 3.0) << r.name;
-    if (r.name == "back_plate" || r.name == "inner_ring") {
-      ASSERT_TRUE(r.fit) << r.name;
+    if (r.fit) {
       EXPECT_TRUE(r.fit->passed) << r.name << ": " << 100 * r.fit->fractionWithinTolerance
                                  << " % within";
+    }
+    if (r.name == "back_plate" || r.name == "inner_ring") {
+      ASSERT_TRUE(r.fit) << r.name;
       EXPECT_NEAR(r.fit->meanMm, 2.0, 0.15) << r.name;
     }
   }
-  EXPECT_EQ(found, 4);
+  EXPECT_EQ(found, 8);
 }
 
 // KNOWN GAP (docs/cadgen.md, "Known gaps"): on the synthetic subject A2 leaves the skin almost
-// tangentially at J2: the clavicle link keeps a 0.23 mm sliver at its J2 boss and the shoulder
-// link's J2 boss stands apart from its strip (two pieces). The other seven parts pass. This
+// tangentially at J2 and the shoulder link's J2 boss stands apart from its strip (two pieces).
+// The other eight parts pass. This
 // acceptance test of issue 7 stays disabled until they do; exofit cadgen refuses to write
 // those parts and names the cause.
 TEST_F(ExoskeletonParts, DISABLED_EveryPartPassesTheGateAndTheFitCheck) {
