@@ -130,6 +130,28 @@ TEST(DesignCli, DISABLED_EverySamplesPartsPassThePrintGate) {
   }
 }
 
+// What holds of that aim so far: subject_b's whole serial part set (nine parts) passes the gate
+// and the fit check at the default 1 mm voxel (the other tests' 2 mm is too coarse for 3 mm
+// walls), and `exofit design` ends with exit 0 (docs/cadgen.md, "Walls, third round").
+TEST(DesignCli, SubjectBsWholePartSetPassesThePrintGate) {
+  const fs::path scan = kSamples / "subject_b.ply";
+  ASSERT_TRUE(fs::exists(scan)) << scan;
+  test::TempDir dir("exofit_design_gate_b");
+  const test::CliResult r = test::runCli({"design", scan.string(), "--out",
+                                          (dir / "out").string(), "--poses", "20000", "--json"});
+  ASSERT_NE(r.exitCode, -1) << "exofit design crashed: " << r.err;
+  const json doc = json::parse(r.out, nullptr, false);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(doc["figures"]["gate_failures"].get<int>(), 0);
+  const json parts = json::parse(test::readBytes(dir / "out" / "parts.json"));
+  int written = 0;
+  for (const json& p : parts["parts"]) {
+    EXPECT_TRUE(p["gate"]["passed"].get<bool>()) << p["name"];
+    if (p["file"].is_string()) written += fs::exists(dir / "out" / p["file"].get<std::string>());
+  }
+  EXPECT_EQ(written, 9);
+}
+
 TEST(DesignCli, SecondRunReusesEveryStageAndWritesTheSameBytes) {
   const auto scans = samples();
   ASSERT_FALSE(scans.empty());
