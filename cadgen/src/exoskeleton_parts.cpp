@@ -118,7 +118,9 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
   const double end = 0.5 * coverageRad;
   const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
   if (length <= 4.0) return;
-  auto towards = [&](double angle) { return Vec(std::cos(angle) * centreDir + std::sin(angle) * side); };
+  auto towards = [&](double angle) {
+    return Vec(std::cos(angle) * centreDir + std::sin(angle) * side);
+  };
   for (double s : {-1.0, 1.0}) {
     const char* which = s < 0 ? "first" : "second";
     const std::optional<Vec> rim = limbSkinAlong(skin, axisPoint, towards(s * end));
@@ -167,7 +169,8 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
     const double halfLength = 0.5 * length, reach = 20.0;
     part.cuts.push_back([=](const Vec& x) {
       const Vec v = x - centre;
-      double inside = std::max(std::abs(v.dot(along)) - halfLength, std::abs(v.dot(normal)) - reach);
+      double inside =
+          std::max(std::abs(v.dot(along)) - halfLength, std::abs(v.dot(normal)) - reach);
       for (const auto& [w, m] : walls) inside = std::max(inside, -(x - w).dot(m));
       return inside;
     });
@@ -405,15 +408,15 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     const double radiusThere = (*end - ringTop).norm();
     const double endLayer = std::max(c.g, outerRingOuterRadiusMm(ring) - c.w - radiusThere);
     PartModel part{.name = "upper_arm_link", .role = "upper_arm_link"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s4->pointMm, *end, side4, limbSkinAlong),
-                                    stripHalfWidth(j4, c.o),
-                                    {.startMm = j4.distalLayerMm,
-                                     .endMm = endLayer,
-                                     .startBaseMm = floor(s4->pointMm).first,
-                                     .endBaseMm = floor(*end).first,
-                                     .holdStartMm = holdOver(j4, c.o),
-                                     .holdEndMm = 4.0},
-                                    floor));
+    part.layers.push_back(pathLayer(
+        straightSkinPath(c.skin, s4->pointMm, *end, side4, limbSkinAlong), stripHalfWidth(j4, c.o),
+        {.startMm = j4.distalLayerMm,
+         .endMm = endLayer,
+         .startBaseMm = floor(s4->pointMm).first,
+         .endBaseMm = floor(*end).first,
+         .holdStartMm = holdOver(j4, c.o),
+         .holdEndMm = 4.0},
+        floor));
     addDistalBoss(part, j4, c.o);
     part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
     part.boundsMm = boxAround({s4->pointMm, *end, s4->pointMm + j4.distalTo * s4->outward},
@@ -436,14 +439,15 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     const double startLayer =
         std::max(c.g, ring.innerRadiusMm + 0.5 - (*start - ringBottom).norm());
     PartModel part{.name = "inner_ring", .role = "sliding_ring_inner_cuff"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5, limbSkinAlong),
-                                    stripHalfWidth(j5, c.o),
-                                    {.startMm = startLayer,
-                                     .endMm = j5.proximalLayerMm,
-                                     .startBaseMm = floor(*start).first,
-                                     .endBaseMm = floor(s5->pointMm).first,
-                                     .holdStartMm = 4.0},
-                                    floor));
+    part.layers.push_back(
+        pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5, limbSkinAlong),
+                  stripHalfWidth(j5, c.o),
+                  {.startMm = startLayer,
+                   .endMm = j5.proximalLayerMm,
+                   .startBaseMm = floor(*start).first,
+                   .endBaseMm = floor(s5->pointMm).first,
+                   .holdStartMm = 4.0},
+                  floor));
     part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerA));
     addProximalBoss(part, j5, c.o);
     part.boundsMm = boxAround({*start, s5->pointMm, s5->pointMm + j5.proximalTo * s5->outward},
@@ -480,14 +484,14 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     if (!end)
       return fail(ErrorCode::LandmarkNotFound, "no skin under the forearm link at the cuff");
     PartModel part{.name = "forearm_link", .role = "forearm_link_and_cuff"};
-    part.layers.push_back(pathLayer(straightSkinPath(c.skin, s5->pointMm, *end, sideF, limbSkinAlong),
-                                    stripHalfWidth(j5, c.o),
-                                    {.startMm = j5.distalLayerMm,
-                                     .endMm = c.g,
-                                     .startBaseMm = floor(s5->pointMm).first,
-                                     .endBaseMm = floor(*end).first,
-                                     .holdStartMm = holdOver(j5, c.o)},
-                                    floor));
+    part.layers.push_back(pathLayer(
+        straightSkinPath(c.skin, s5->pointMm, *end, sideF, limbSkinAlong), stripHalfWidth(j5, c.o),
+        {.startMm = j5.distalLayerMm,
+         .endMm = c.g,
+         .startBaseMm = floor(s5->pointMm).first,
+         .endBaseMm = floor(*end).first,
+         .holdStartMm = holdOver(j5, c.o)},
+        floor));
     std::vector<Vec> pts = bandSkinPoints(c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm);
     part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g,
                                     limbRadiusOf(pts, cuffCentre, fa)));

@@ -316,7 +316,8 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     auto ramp = [&](double rise, double t, double length, double top) {
       if (floor) {
         const double e = rise * (1.0 - smooth01(t));
-        if (e > extra) extra = e, extraSlope = length > 0.0 ? rise * smooth01Slope(t) / length : 0.0;
+        if (e > extra)
+          extra = e, extraSlope = length > 0.0 ? rise * smooth01Slope(t) / length : 0.0;
       } else {
         const double inner = top - rise * smooth01(t);
         if (inner > out.innerMm)
@@ -327,8 +328,8 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
       ramp(riseStart, lengthStart > 0.0 ? (at - profile.holdStartMm) / lengthStart : 1.0,
            lengthStart, profile.startMm);
     if (riseEnd > 0.0)
-      ramp(riseEnd, lengthEnd > 0.0 ? (total - at - profile.holdEndMm) / lengthEnd : 1.0,
-           lengthEnd, profile.endMm);
+      ramp(riseEnd, lengthEnd > 0.0 ? (total - at - profile.holdEndMm) / lengthEnd : 1.0, lengthEnd,
+           profile.endMm);
     if (extra > 0.0) out.innerMm += extra, out.slope = std::abs(out.slope) + extraSlope;
     return out;
   };

@@ -50,10 +50,7 @@ SyntheticSubject syntheticSubject(double voxelMm, const std::vector<LooseBall>& 
     bounds.extend(b.centreMm - Vec::Constant(b.radiusMm + 10.0));
   }
   const Result<Mesh> mesh = cadgen::meshImplicit(
-      {.signedDistanceMm = body,
-       .boundsMm = bounds,
-       .lipschitz = 1.2},
-      {.voxelMm = voxelMm});
+      {.signedDistanceMm = body, .boundsMm = bounds, .lipschitz = 1.2}, {.voxelMm = voxelMm});
   SyntheticSubject subject;
   subject.skin = *mesh;
   cadgen::PartLayout& l = subject.layout;

@@ -5,10 +5,10 @@
 // exist. Body frame: x right, y anterior, z up, mm.
 #pragma once
 
+#include <vector>
+
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/core/mesh.h"
-
-#include <vector>
 
 namespace exofit::test {
 

@@ -137,8 +137,8 @@ TEST(DesignCli, SubjectBsWholePartSetPassesThePrintGate) {
   const fs::path scan = kSamples / "subject_b.ply";
   ASSERT_TRUE(fs::exists(scan)) << scan;
   test::TempDir dir("exofit_design_gate_b");
-  const test::CliResult r = test::runCli({"design", scan.string(), "--out",
-                                          (dir / "out").string(), "--poses", "20000", "--json"});
+  const test::CliResult r = test::runCli(
+      {"design", scan.string(), "--out", (dir / "out").string(), "--poses", "20000", "--json"});
   ASSERT_NE(r.exitCode, -1) << "exofit design crashed: " << r.err;
   const json doc = json::parse(r.out, nullptr, false);
   EXPECT_EQ(r.exitCode, 0) << r.err;
