@@ -23,6 +23,12 @@ using std::numbers::pi;
 
 Vec perpendicular(const Vec& v, const Vec& axis) { return (v - v.dot(axis) * axis).normalized(); }
 
+// Distance of `p` from the line through `axisPoint` along the unit `axisDir`.
+double radialDistance(const Vec& p, const Vec& axisPoint, const Vec& axisDir) {
+  const Vec v = p - axisPoint;
+  return (v - v.dot(axisDir) * axisDir).norm();
+}
+
 // The outermost skin point on the ray from far along `out` back toward `p`.
 std::optional<Vec> skinAlong(const SkinSurface& skin, const Vec& p, const Vec& out) {
   const Vec origin = p + 400.0 * out;
@@ -94,10 +100,9 @@ Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
 LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
                         double widthMm, double coverageRad, double innerMm, double limbRadiusMm) {
   return [=](const Vec& q, const Vec&) {
-    const Vec v = q - axisPoint;
-    const double axial = std::abs(v.dot(axisDir)) - 0.5 * widthMm;
+    const double axial = std::abs((q - axisPoint).dot(axisDir)) - 0.5 * widthMm;
     const double around = wedgeDistance(q, axisPoint, axisDir, centreDir, 0.5 * coverageRad);
-    const double radial = (v - v.dot(axisDir) * axisDir).norm() - limbRadiusMm;
+    const double radial = radialDistance(q, axisPoint, axisDir) - limbRadiusMm;
     return LayerSample{std::max(intersectRound(axial, around, 6.0), radial), innerMm};
   };
 }
@@ -128,8 +133,7 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
       part.notes.push_back(fmt::format("no {} strap slot: no skin at the band's end", which));
       continue;
     }
-    const Vec fromAxis = *rim - axisPoint;
-    const double rho = (fromAxis - fromAxis.dot(axisDir) * axisDir).norm();
+    const double rho = radialDistance(*rim, axisPoint, axisDir);
     const double at = rho > 1.0 ? end - (webMm + 0.5 * dims.slotWidthMm) / rho : 0.0;
     if (at <= 0.0) {
       part.notes.push_back(fmt::format(
@@ -144,8 +148,7 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
       continue;
     }
     const Vec normal = skinNormal(skin, *p, towards(s * at));
-    const Vec fromP = *p - axisPoint;
-    const double rhoP = std::max(1.0, (fromP - fromP.dot(axisDir) * axisDir).norm());
+    const double rhoP = std::max(1.0, radialDistance(*p, axisPoint, axisDir));
     // The two walls: planes through the rim points half a slot's width either side.
     std::vector<std::pair<Vec, Vec>> walls;  // point on the wall, normal into the slot
     for (double e : {-1.0, 1.0}) {
@@ -199,10 +202,7 @@ std::optional<std::string> offCentreNote(const SkinSurface& skin, const std::str
   if (skinPoints.empty())
     return fmt::format("FIT: no skin around the {}'s axis; check {}", what, landmarks);
   double mean = 0.0;
-  for (const Vec& p : skinPoints) {
-    const Vec v = p - axisPoint;
-    mean += (v - v.dot(axisDir) * axisDir).norm();
-  }
+  for (const Vec& p : skinPoints) mean += radialDistance(p, axisPoint, axisDir);
   mean /= double(skinPoints.size());
   const double depth = -skin.signedDistanceMm(axisPoint);
   if (depth >= mean / 3.0) return std::nullopt;
@@ -217,10 +217,7 @@ std::optional<std::string> offCentreNote(const SkinSurface& skin, const std::str
 // between the sampled directions.
 double limbRadiusOf(const std::vector<Vec>& skinPoints, const Vec& axisPoint, const Vec& axisDir) {
   double r = 0.0;
-  for (const Vec& p : skinPoints) {
-    const Vec v = p - axisPoint;
-    r = std::max(r, (v - v.dot(axisDir) * axisDir).norm());
-  }
+  for (const Vec& p : skinPoints) r = std::max(r, radialDistance(p, axisPoint, axisDir));
   return r + 15.0;
 }
 
@@ -363,10 +360,8 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   if (!plate) return std::unexpected(plate.error());
   parts.push_back(std::move(*plate));
 
-  const Vec mid12 = 0.5 * (s1->pointMm + s2->pointMm);
   parts.push_back(linkBetween(c, "clavicle_link", j1, j2,
                               straightSkinPath(c.skin, s1->pointMm, s2->pointMm, -A), floor));
-  (void)mid12;
   parts.push_back(linkBetween(c, "shoulder_link", j2, j4,
                               skinPath(c.skin, s2->pointMm, s4->pointMm, gh), floor));
 

@@ -307,29 +307,22 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
       const auto [inner, slope] = floor(q);
       out.innerMm = inner, out.slope = slope;
     }
-    // Each ramp rises over the floor under the point, by its joint's rise above the floor at
-    // the joint: a ramp taken from its joint's floor alone held a link at that floor all along
-    // (the clavicle link kept the back plate's lift, 4.6 mm over g, all the way to J2, where
-    // the J2 boss, planned on g, stood apart from the strip: the thin J2 walls of every subject).
-    // Without a floor function the ramps descend to their own base, as before.
+    // Each ramp rises over the floor under the point (the larger base where there is no floor
+    // function) by its joint's rise above the floor at the joint: a ramp taken from its joint's
+    // floor alone held a link at that floor all along (the clavicle link kept the back plate's
+    // lift, 4.6 mm over g, all the way to J2, where the J2 boss, planned on g, stood apart from
+    // the strip: the thin J2 walls of every subject).
     double extra = 0.0, extraSlope = 0.0;
-    auto ramp = [&](double rise, double t, double length, double top) {
-      if (floor) {
-        const double e = rise * (1.0 - smooth01(t));
-        if (e > extra)
-          extra = e, extraSlope = length > 0.0 ? rise * smooth01Slope(t) / length : 0.0;
-      } else {
-        const double inner = top - rise * smooth01(t);
-        if (inner > out.innerMm)
-          out.innerMm = inner, out.slope = length > 0.0 ? rise * smooth01Slope(t) / length : 0.0;
-      }
+    auto ramp = [&](double rise, double t, double length) {
+      const double e = rise * (1.0 - smooth01(t));
+      if (e > extra) extra = e, extraSlope = length > 0.0 ? rise * smooth01Slope(t) / length : 0.0;
     };
     if (riseStart > 0.0)
       ramp(riseStart, lengthStart > 0.0 ? (at - profile.holdStartMm) / lengthStart : 1.0,
-           lengthStart, profile.startMm);
+           lengthStart);
     if (riseEnd > 0.0)
-      ramp(riseEnd, lengthEnd > 0.0 ? (total - at - profile.holdEndMm) / lengthEnd : 1.0, lengthEnd,
-           profile.endMm);
+      ramp(riseEnd, lengthEnd > 0.0 ? (total - at - profile.holdEndMm) / lengthEnd : 1.0,
+           lengthEnd);
     if (extra > 0.0) out.innerMm += extra, out.slope = std::abs(out.slope) + extraSlope;
     return out;
   };
