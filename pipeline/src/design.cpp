@@ -13,6 +13,7 @@
 #include "exofit/core/atomic_file.h"
 #include "exofit/io/file_hash.h"
 #include "exofit/io/mesh_io.h"
+#include "exofit/pipeline/version.h"
 
 namespace exofit::pipeline {
 
@@ -166,7 +167,13 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
     ~RestoreSink() { setLogSink(*previous); }
   } restore{&previous};
 
-  detail::StageContext context{.options = options, .outDir = options.outDir, .scanSha256 = *sha};
+  std::string build(kVersion);
+  std::error_code exeError;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", exeError);
+  if (!exeError)
+    if (const auto exeSha = io::sha256File(exe)) build += "+" + exeSha->substr(0, 16);
+  detail::StageContext context{
+      .options = options, .outDir = options.outDir, .scanSha256 = *sha, .build = build};
   const StageCache cache(options.outDir);
   DesignResult result;
 

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 Result<StageKey> landmarksKey(StageContext& c) {
   StageKey key("landmarks");
-  key.add("exofit", kVersion).add("scan", c.scanSha256);
+  key.add("exofit", c.build).add("scan", c.scanSha256);
   key.add("units", c.options.units ? unitName(*c.options.units) : "auto");
   key.add("side", sideRequestName(c.options.side));
   if (!c.options.overrides.empty())
@@ -76,7 +76,7 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
 
 Result<StageKey> paramsKey(StageContext& c) {
   StageKey key("params");
-  key.add("exofit", kVersion);
+  key.add("exofit", c.build);
   if (Status s = key.addFile("landmarks", c.outDir / kLandmarksFile); !s)
     return std::unexpected(s.error());
   if (!c.options.device.empty())

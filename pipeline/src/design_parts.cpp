@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 
 Result<StageKey> partsKey(StageContext& c) {
   StageKey key("parts");
-  key.add("exofit", kVersion).add("scan", c.scanSha256);
+  key.add("exofit", c.build).add("scan", c.scanSha256);
   key.add("units", c.options.units ? unitName(*c.options.units) : "auto");
   if (Status s = key.addFile("params", c.outDir / kParamsFile); !s)
     return std::unexpected(s.error());

@@ -407,7 +407,7 @@ ReportSection filesSection(const fs::path& dir) {
 
 Result<StageKey> reportKey(StageContext& c, const DesignResult& soFar) {
   StageKey key("report");
-  key.add("exofit", kVersion).add("scan", c.scanSha256);
+  key.add("exofit", c.build).add("scan", c.scanSha256);
   for (const char* file : {kLandmarksFile, kParamsFile, kFitFile, kPartsFile}) {
     const fs::path path = c.outDir / file;
     std::error_code ec;

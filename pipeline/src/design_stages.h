@@ -33,6 +33,9 @@ struct StageContext {
   const DesignOptions& options;
   std::filesystem::path outDir = {};
   std::string scanSha256 = {};
+  // The version and, when the running executable can be read, the first digits of its SHA-256:
+  // every stage key holds it, so a rebuilt exofit (same version, other code) recomputes.
+  std::string build = {};
   ProgressCallback progress = {};  // fraction of the current stage
 
   // The scan in mm (read once, on first use). Errors: as io::readMesh.

@@ -90,7 +90,7 @@ std::string variantLabel(Variant v) {
 
 Result<StageKey> workspaceKey(StageContext& c) {
   StageKey key("workspace");
-  key.add("exofit", kVersion);
+  key.add("exofit", c.build);
   if (Status s = key.addFile("params", c.outDir / kParamsFile); !s)
     return std::unexpected(s.error());
   key.add("sobol_poses", fmt::format("{}", c.options.workspacePoses));
