@@ -13,6 +13,7 @@
 //                            [--readings vertical,midpoint] [--rules spec,candidate,GH/ELBOW/WRIST]
 //                            [--gh deltoid_midpoint|humerus_axis] [--elbow fold_line|axes_crossing]
 //                            [--wrist section_centroid|forearm_axis] [--debug DIR]
+//                            [--save-scans DIR]
 //
 // Bodies: the MakeHuman posed samples (DIR/NAME.ply + NAME.json, truth = the rig's joints; P1 is
 // compared with SC_skin_anterior and SC in the coronal plane only, see the data's SOURCE.md),
@@ -33,6 +34,8 @@
 // --sweep-bodies.
 // --records appends every run (errors and the signed per-run line) to a JSON-lines file;
 // --summarize prints the tables of such files, so a long study can run in pieces (--first).
+// --save-scans DIR writes each simulated scan (mm, before any unit change) and its truth there, as
+// NAME_SCAN.ply and NAME_SCAN.truth.json, so one run can be repeated with `exofit landmarks`.
 // --threads runs bodies in parallel; the scans and results do not depend on it.
 #include <fmt/format.h>
 
@@ -265,6 +268,7 @@ struct StudyOptions {
   bool simulate = false;
   double spacing = 2.0;
   fs::path debugDir;
+  fs::path saveDir;  // --save-scans: every simulated scan (mm) and its truth, to rerun one by hand
 };
 
 // Where a body comes from: loaded already, or virtual subject i built on demand.
@@ -368,6 +372,16 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
         } else {
           scan = simulated->mesh;
           b = moved(body, simulated->scanFromInput);
+          if (!so.saveDir.empty()) {
+            const std::string stem = fmt::format("{}_{}", body.name, scanIndex);
+            std::error_code ec;
+            fs::create_directories(so.saveDir, ec);
+            const Status ws = io::writeMesh(so.saveDir / (stem + ".ply"), scan);
+            const Status wt = io::writeTruth(so.saveDir / (stem + ".truth.json"), simulated->truth);
+            if (!ws || !wt)
+              std::fprintf(stderr, "--save-scans: cannot write %s in %s\n", stem.c_str(),
+                           so.saveDir.c_str());
+          }
         }
       } else {
         std::mt19937 g(so.seed * 1000u + static_cast<unsigned>(scanIndex));
@@ -684,6 +698,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       base.wrist = *r;
+    } else if (k == "--save-scans" && i + 1 < argc) {
+      so.saveDir = argv[++i];
     } else if (k == "--debug" && i + 1 < argc) {
       so.debugDir = argv[++i];
     } else if (k == "--seed" && i + 1 < argc) {
