@@ -10,6 +10,60 @@ namespace exofit::landmarks::detail {
 
 namespace {
 
+// Section centres farther than this from the fitted line are trimmed from the fit (mm): σ = 1-3 mm
+// scan noise moves a centre by about 1 mm, a skin asymmetry along the limb by a few.
+constexpr double kTrimMm = 4.0;
+
+// Least-squares line through the centres flagged in `use`: its mean and unit direction, and every
+// centre's distance from it. Returns how many were used.
+int fitLine(const std::vector<Eigen::Vector3d>& centres, const std::vector<char>& use,
+            Eigen::Vector3d& mean, Eigen::Vector3d& direction, std::vector<double>& residual) {
+  mean.setZero();
+  int n = 0;
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    if (use[k]) mean += centres[k], ++n;
+  mean /= std::max(n, 1);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < centres.size(); ++k)
+    if (use[k]) cov += (centres[k] - mean) * (centres[k] - mean).transpose();
+  direction = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+  residual.resize(centres.size());
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    const Eigen::Vector3d v = centres[k] - mean;
+    residual[k] = (v - v.dot(direction) * direction).norm();
+  }
+  return n;
+}
+
+// The centres within kTrimMm of the best line through two of them that are at least a third of
+// the run apart (the most such centres; on a tie, the smaller sum of their distances).
+std::vector<char> consensus(const std::vector<Eigen::Vector3d>& centres) {
+  const std::size_t n = centres.size();
+  std::vector<char> best(n, 1);
+  int bestCount = -1;
+  double bestSum = 0.0;
+  const std::size_t gap = std::max<std::size_t>(2, n / 3);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + gap; j < n; ++j) {
+      const Eigen::Vector3d d = (centres[j] - centres[i]).normalized();
+      std::vector<char> in(n, 0);
+      int count = 0;
+      double sum = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Vector3d v = centres[k] - centres[i];
+        const double r = (v - v.dot(d) * d).norm();
+        if (r <= kTrimMm) in[k] = 1, ++count, sum += r;
+      }
+      if (count > bestCount || (count == bestCount && sum < bestSum)) {
+        best = std::move(in);
+        bestCount = count;
+        bestSum = sum;
+      }
+    }
+  if (bestCount < 4) return std::vector<char>(n, 1);  // no consensus: keep them all
+  return best;
+}
+
 // Algebraic circle fit [Kåsa 1976]: robust on partial arcs (scan holes), closed form.
 bool fitCircle(const std::vector<Eigen::Vector2d>& pts, Eigen::Vector2d& centre, double& radius) {
   if (pts.size() < 8) return false;
@@ -63,23 +117,25 @@ LimbAxis fitLimbAxis(const Vertices& points, const std::vector<int>& members,
       radii.push_back(radius);
     }
     if (centres.size() < 4) break;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& c : centres) mean += c;
-    mean /= static_cast<double>(centres.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& c : centres) cov += (c - mean) * (c - mean).transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    Eigen::Vector3d nd = eig.eigenvectors().col(2);
+    // The line with the most centres within kTrimMm of it, among the lines through two centres
+    // (an exhaustive RANSAC: a few dozen centres), refitted by least squares to those. A section
+    // that also cuts a neighbour (the forearm's start in the crook of a bent elbow, the axilla's
+    // folds and the torso at the arm's root) lies centimetres off the limb's line; a
+    // least-squares fit over all sections would tilt toward them by degrees.
+    const std::vector<char> kept = consensus(centres);
+    Eigen::Vector3d mean, nd;
+    std::vector<double> residual(centres.size());
+    const int left = fitLine(centres, kept, mean, nd, residual);
     if (nd.dot(to - from) < 0) nd = -nd;
     axis.point = mean;
     axis.direction = nd;
-    axis.sections = static_cast<int>(centres.size());
     double rms = 0.0;
-    for (const auto& c : centres) {
-      const Eigen::Vector3d v = c - mean;
-      rms += (v - v.dot(nd) * nd).squaredNorm();
-    }
-    axis.rmsMm = std::sqrt(rms / centres.size());
+    std::vector<double> keptRadii;
+    for (std::size_t k = 0; k < centres.size(); ++k)
+      if (kept[k]) rms += residual[k] * residual[k], keptRadii.push_back(radii[k]);
+    axis.sections = left;
+    axis.rmsMm = std::sqrt(rms / left);
+    radii = keptRadii;
     std::nth_element(radii.begin(), radii.begin() + static_cast<long>(radii.size() / 2),
                      radii.end());
     axis.radiusMm = radii[radii.size() / 2];
