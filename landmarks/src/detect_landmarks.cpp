@@ -29,6 +29,10 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// P8 is at the distal end of the run of sections within this girth rise of the narrowest.
+constexpr double kWristRunRise = 0.05;
+// Below this girth rise past the wrist the scan holds no hand.
+constexpr double kNoHandRise = 0.05;
 
 double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
@@ -583,7 +587,7 @@ Status wristCentre(Work& w) {
     sections.push_back({t, girth, c + centroid.x() * e1 + centroid.y() * e2, c});
   }
   Vector3d p8;
-  double depthRatio = 0.0;
+  double depthRatio = 0.0, dataEnd = 0.0;
   if (const auto ov = w.overrideOf(LandmarkId::P8)) {
     p8 = *ov;
   } else {
@@ -591,30 +595,43 @@ Status wristCentre(Work& w) {
       return fail(
           ErrorCode::LandmarkNotFound,
           "P8: too few forearm sections near the wrist (forearm cropped, or a large hole?)");
-    // The wrist is where the limb's girth is smallest (the anthropometric wrist circumference,
-    // ISO 7250-1): smallest hull perimeter over a 3-section running mean. The girth, unlike the
-    // area, does not fall again over the flat palm and fingers, whose sections are wide but thin.
-    std::size_t bestK = 0;
-    double bestG = 1e18;
-    for (std::size_t k = 1; k + 1 < sections.size(); ++k) {
-      const double g = (sections[k - 1].girth + sections[k].girth + sections[k + 1].girth) / 3.0;
-      if (g < bestG) {
-        bestG = g;
-        bestK = k;
-      }
-    }
+    // The wrist is where the hand begins: the distal end of the run of sections whose girth is
+    // within 5 % of the smallest (the anthropometric wrist circumference, ISO 7250-1). The
+    // narrowest section alone lies 5-30 mm proximal of the wrist joint on a forearm that tapers
+    // into it, and wanders along that flat run with the scan's noise. Girth is the hull's
+    // perimeter over a 3-section running mean; unlike the area it does not fall again over the
+    // flat palm and fingers, whose sections are wide but thin.
+    std::vector<double> smooth(sections.size(), 1e18);
+    for (std::size_t k = 1; k + 1 < sections.size(); ++k)
+      smooth[k] = (sections[k - 1].girth + sections[k].girth + sections[k + 1].girth) / 3.0;
+    std::size_t narrowest = 1;
+    for (std::size_t k = 1; k + 1 < sections.size(); ++k)
+      if (smooth[k] < smooth[narrowest]) narrowest = k;
+    const double bestG = smooth[narrowest];
+    std::size_t bestK = narrowest;
+    while (bestK + 2 < sections.size() && smooth[bestK + 1] <= (1.0 + kWristRunRise) * bestG)
+      ++bestK;
     double beyond = 0.0;
     for (std::size_t k = bestK; k < sections.size(); ++k)
       beyond = std::max(beyond, sections[k].girth);
     depthRatio = beyond / std::max(bestG, 1.0) - 1.0;
+    dataEnd = sections.back().t - sections[bestK].t;
     // The hull's centroid leans toward whatever the section also cuts (the thumb's base, a
     // bulge of the wrist bones); the forearm axis fitted to the sections proximal of it does not.
     p8 = w.options->wrist == WristRule::ForearmAxis ? sections[bestK].onAxis
                                                     : sections[bestK].centre;
   }
-  w.put(LandmarkId::P8, p8,
-        {clamp01(depthRatio / 0.15), "section girth rise from the wrist to the hand", depthRatio,
-         ""});
+  LandmarkQuality q{clamp01(depthRatio / 0.15), "section girth rise from the wrist to the hand",
+                    depthRatio, ""};
+  // No hand beyond the narrowest section: the scan lost it (cropped, or cut off by a ring of
+  // holes and dropped as debris). The wrist is then only where the forearm's data ends.
+  if (!w.overrides->positionsMm.contains(LandmarkId::P8) && depthRatio < kNoHandRise)
+    w.result->warnings.push_back(fmt::format(
+        "P8: no hand in the scan beyond the narrowest forearm section ({:.0f} mm of data past it, "
+        "girth rising {:.0f} %): the hand is cropped or missing, so the wrist cannot be told from "
+        "where the forearm's data ends; check P8 or place it by hand (--override)",
+        dataEnd, 100.0 * depthRatio));
+  w.put(LandmarkId::P8, p8, q);
   return {};
 }
 

@@ -2,8 +2,10 @@
 // The landmark tests on the MakeHuman posed samples (slow: a detection takes seconds).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "exofit/core/transform.h"
 #include "exofit/landmarks/detect_landmarks.h"
@@ -26,6 +28,7 @@ Rigid3 randomRigid(unsigned seed) {
 // The MakeHuman targets of issue 4 (GH ≤ 10 mm, elbow and wrist ≤ 8 mm median), per body with
 // room for the spread: each body must land within twice the median target.
 TEST(DetectLandmarks, MakeHumanPosedSamplesWithinTargets) {
+  std::vector<double> wristErrors;
   for (const std::string name :
        {"m_avg", "f_avg", "m_heavy", "f_slim_short", "m_avg_pose_b", "f_avg_pose_c",
         "m_muscular_tall", "m_older_heavier", "m_long_upperarm_broad"}) {
@@ -37,12 +40,20 @@ TEST(DetectLandmarks, MakeHumanPosedSamplesWithinTargets) {
     EXPECT_LT((r.joints.ghMm - s->gh).norm(), 20.0) << name;
     EXPECT_LT((r.joints.elbowMm - s->elbow).norm(), 25.0) << name;
     EXPECT_LT((r.joints.wristMm - s->wrist).norm(), 16.0) << name;
+    wristErrors.push_back((r.joints.wristMm - s->wrist).norm());
     EXPECT_LT(angleBetweenLines(r.axes.a3.direction, s->humerusAxis), 6.0 * kDeg) << name;
     // +Y is up, +Z anterior, +X the subject's left in these files.
     const Eigen::Matrix3d bodyFromScan = r.frame.bodyFromScan.linear();
     EXPECT_GT(bodyFromScan.row(2).dot(Eigen::RowVector3d::UnitY()), std::cos(6.0 * kDeg)) << name;
     EXPECT_GT(bodyFromScan.row(1).dot(Eigen::RowVector3d::UnitZ()), std::cos(6.0 * kDeg)) << name;
     EXPECT_GT(bodyFromScan.row(0).dot(-Eigen::RowVector3d::UnitX()), std::cos(4.0 * kDeg)) << name;
+  }
+  // The wrist is where the hand begins to widen, not the narrowest forearm section (5-15 mm
+  // proximal of the rig's wrist on these bodies): median 4.6 mm; with the narrowest the median
+  // error along the forearm alone is 7 mm (measured 2026-12-23).
+  if (wristErrors.size() == 9) {
+    std::nth_element(wristErrors.begin(), wristErrors.begin() + 4, wristErrors.end());
+    EXPECT_LT(wristErrors[4], 5.5) << "median wrist error, mm";
   }
 }
 
