@@ -10,9 +10,9 @@ namespace exofit::landmarks::detail {
 
 namespace {
 
-// Section centres farther than this from the fitted line are trimmed from the fit (mm): σ = 1-3 mm
-// scan noise moves a centre by about 1 mm, a skin asymmetry along the limb by a few.
-constexpr double kTrimMm = 4.0;
+// A section centre within this of a candidate line agrees with it (mm): σ = 1-3 mm scan noise
+// moves a centre by about 1 mm, a skin asymmetry along the limb by a few.
+constexpr double kConsensusMm = 4.0;
 
 // Least-squares line through the centres flagged in `use`: its mean and unit direction, and every
 // centre's distance from it. Returns how many were used.
@@ -35,7 +35,7 @@ int fitLine(const std::vector<Eigen::Vector3d>& centres, const std::vector<char>
   return n;
 }
 
-// The centres within kTrimMm of the best line through two of them that are at least a third of
+// The centres within kConsensusMm of the best line through two of them that are at least a third of
 // the run apart (the most such centres; on a tie, the smaller sum of their distances).
 std::vector<char> consensus(const std::vector<Eigen::Vector3d>& centres) {
   const std::size_t n = centres.size();
@@ -52,7 +52,7 @@ std::vector<char> consensus(const std::vector<Eigen::Vector3d>& centres) {
       for (std::size_t k = 0; k < n; ++k) {
         const Eigen::Vector3d v = centres[k] - centres[i];
         const double r = (v - v.dot(d) * d).norm();
-        if (r <= kTrimMm) in[k] = 1, ++count, sum += r;
+        if (r <= kConsensusMm) in[k] = 1, ++count, sum += r;
       }
       if (count > bestCount || (count == bestCount && sum < bestSum)) {
         best = std::move(in);
@@ -117,7 +117,7 @@ LimbAxis fitLimbAxis(const Vertices& points, const std::vector<int>& members,
       radii.push_back(radius);
     }
     if (centres.size() < 4) break;
-    // The line with the most centres within kTrimMm of it, among the lines through two centres
+    // The line with the most centres within kConsensusMm of it, among the lines through two centres
     // (an exhaustive RANSAC: a few dozen centres), refitted by least squares to those. A section
     // that also cuts a neighbour (the forearm's start in the crook of a bent elbow, the axilla's
     // folds and the torso at the arm's root) lies centimetres off the limb's line; a
