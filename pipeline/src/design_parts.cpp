@@ -3,6 +3,8 @@
 // frame, mm: parts/NAME.stl, assembly.3mf, parts.json (pipeline/part_design.h).
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "design_stages.h"
 #include "exofit/io/params_json.h"
 #include "exofit/pipeline/part_design.h"
@@ -57,16 +59,31 @@ Result<StageOutput> runPartsStage(StageContext& c) {
                          : fmt::format("{}: skin gap outside the tolerance", r.name);
     }
   }
-  if (!failedNames.empty() || !set->manifest.failures.empty()) {
-    if (firstCause.empty()) firstCause = set->manifest.failures.front();
+  // Findings on parts that were written (a band off its limb's centre, FIT notes): named apart
+  // from the refused parts, which are not written.
+  std::vector<std::string> flagged;
+  for (const std::string& f : set->manifest.failures) {
+    const std::string name = f.substr(0, f.find(':'));
+    if (std::find(failedNames.begin(), failedNames.end(), name) == failedNames.end())
+      flagged.push_back(f);
+  }
+  if (!failedNames.empty() || !flagged.empty()) {
     std::string names;
     for (const std::string& n : failedNames) names += (names.empty() ? "" : ", ") + n;
+    std::string message =
+        failedNames.empty()
+            ? fmt::format("all {} parts passed the print gate and were written",
+                          set->manifest.parts.size())
+            : fmt::format(
+                  "{} of {} parts failed the print gate or the skin fit and were not "
+                  "written as printable files ({}); first cause, {}",
+                  failedNames.size(), set->manifest.parts.size(), names, firstCause);
+    if (!flagged.empty())
+      message += fmt::format("; {} written part{} {} not fit the body: {}", flagged.size(),
+                             flagged.size() == 1 ? "" : "s", flagged.size() == 1 ? "does" : "do",
+                             flagged.front());
     return fail(ErrorCode::PartFailedGate,
-                fmt::format("{} of {} parts failed the print gate or the skin fit and were not "
-                            "written as printable files ({}); first cause, {}; parts.json and "
-                            "report.html give every cause",
-                            std::max(failedNames.size(), set->manifest.failures.size()),
-                            set->manifest.parts.size(), names, firstCause));
+                message + "; parts.json and report.html give every cause");
   }
   out.note = fmt::format("{} parts, every one through the print gate", set->manifest.parts.size());
   return out;
