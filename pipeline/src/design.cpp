@@ -144,6 +144,20 @@ Status checkOptions(const DesignOptions& o) {
   return {};
 }
 
+// The version and the first digits of the running executable's SHA-256, hashed once per process
+// (a batch runs many designs): every stage key holds it, so a rebuilt exofit recomputes.
+const std::string& buildId() {
+  static const std::string id = [] {
+    std::string b(kVersion);
+    if (const auto exe = io::sha256File("/proc/self/exe")) {
+      b += '+';
+      b.append(*exe, 0, 16);
+    }
+    return b;
+  }();
+  return id;
+}
+
 }  // namespace
 
 Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress& progress) {
@@ -167,13 +181,8 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
     ~RestoreSink() { setLogSink(*previous); }
   } restore{&previous};
 
-  std::string build(kVersion);
-  std::error_code exeError;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", exeError);
-  if (!exeError)
-    if (const auto exeSha = io::sha256File(exe)) build += "+" + exeSha->substr(0, 16);
   detail::StageContext context{
-      .options = options, .outDir = options.outDir, .scanSha256 = *sha, .build = build};
+      .options = options, .outDir = options.outDir, .scanSha256 = *sha, .build = buildId()};
   const StageCache cache(options.outDir);
   DesignResult result;
 
