@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -121,7 +122,7 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
                   const DeviceDimensions& dims, double webMm) {
   const Vec side = axisDir.cross(centreDir);
   const double end = 0.5 * coverageRad;
-  const double length = std::min(dims.slotLengthMm, widthMm - 12.0);
+  const double length = std::min(dims.slotLengthMm, widthMm - 2.0 * webMm);
   if (length <= 4.0) return;
   auto towards = [&](double angle) {
     return Vec(std::cos(angle) * centreDir + std::sin(angle) * side);
@@ -219,6 +220,80 @@ double limbRadiusOf(const std::vector<Vec>& skinPoints, const Vec& axisPoint, co
   double r = 0.0;
   for (const Vec& p : skinPoints) r = std::max(r, radialDistance(p, axisPoint, axisDir));
   return r + 15.0;
+}
+
+// The centre of the limb's cross-section in the plane through `p` normal to `axisDir`: the area
+// centroid of the polygon of first skin crossings of 48 rays in that plane from a point inside
+// the limb, repeated until it settles. A cuff is a passive band (the spec's "bracelet cuff
+// around the forearm at P8", no joint axis): it goes round the limb where the limb is. The
+// point from the landmarks can lie off the limb's centre, or outside the limb, where the scan
+// lost part of the wrist (subject_a: 16 mm off a 22 mm limb, subject_c: outside it), and a band
+// coaxial with it then covers one side of the limb only. Empty when no point inside the limb is
+// found near `p` or a ray finds no skin.
+std::optional<Vec> limbSectionCentre(const SkinSurface& skin, const Vec& p, const Vec& axisDir,
+                                     const Vec& ref) {
+  const Vec u = perpendicular(ref, axisDir), v = axisDir.cross(u);
+  Vec c = p;
+  if (skin.signedDistanceMm(c) > -2.0) {
+    // Step over the nearest skin, in the section's plane, to a few mm inside it.
+    const Vec q = skin.closestPointMm(c);
+    Vec in = skin.signedDistanceMm(c) > 0.0 ? Vec(q - c) : Vec(c - q);
+    in -= in.dot(axisDir) * axisDir;
+    if (in.norm() < 1e-9) return std::nullopt;
+    c = q + 5.0 * in.normalized();
+    if (skin.signedDistanceMm(c) > -1.0) return std::nullopt;
+  }
+  constexpr int kRays = 48;
+  for (int round = 0; round < 8; ++round) {
+    std::array<Eigen::Vector2d, kRays> ring;
+    for (int k = 0; k < kRays; ++k) {
+      const double a = 2.0 * pi * k / kRays;
+      const Vec dir = std::cos(a) * u + std::sin(a) * v;
+      const std::optional<double> hit = skin.rayHitMm(c, dir);
+      if (!hit) return std::nullopt;
+      ring[std::size_t(k)] = *hit * Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+    // A ray that runs far beyond the others has left the limb (into another body part where
+    // the skin of the two meets): no section of this limb alone here.
+    std::array<double, kRays> reach;
+    for (int k = 0; k < kRays; ++k) reach[std::size_t(k)] = ring[std::size_t(k)].norm();
+    std::nth_element(reach.begin(), reach.begin() + kRays / 2, reach.end());
+    const double median = reach[kRays / 2];
+    for (const Eigen::Vector2d& s : ring)
+      if (s.norm() > 2.5 * median) return std::nullopt;
+    double area = 0.0;
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (int k = 0; k < kRays; ++k) {
+      const Eigen::Vector2d& s = ring[std::size_t(k)];
+      const Eigen::Vector2d& t = ring[std::size_t((k + 1) % kRays)];
+      const double cross = s.x() * t.y() - s.y() * t.x();
+      area += cross;
+      centroid += cross * (s + t);
+    }
+    if (area <= 1e-9) return std::nullopt;
+    centroid /= 3.0 * area;
+    const Vec next = c + centroid.x() * u + centroid.y() * v;
+    if (skin.signedDistanceMm(next) >= 0.0) return std::nullopt;
+    const bool settled = centroid.norm() < 0.25;
+    c = next;
+    if (settled) break;
+  }
+  return c;
+}
+
+// A cuff's centre: the limb's section centre near `nominal` (see limbSectionCentre), with a
+// note when it moves the cuff off the landmarks' line by more than a few mm.
+Vec centreOnLimb(const SkinSurface& skin, const Vec& nominal, const Vec& axisDir, const Vec& ref,
+                 const std::string& what, std::vector<std::string>& notes) {
+  const std::optional<Vec> c = limbSectionCentre(skin, nominal, axisDir, ref);
+  if (!c) return nominal;
+  const double shift = (*c - nominal).norm();
+  if (shift > 3.0)
+    notes.push_back(fmt::format(
+        "the {} is centred on the limb's cross-section, {:.1f} mm from the line of the landmarks "
+        "(elbow and wrist centres), which runs off the limb's centre there",
+        what, shift));
+  return *c;
 }
 
 struct Context {
@@ -473,12 +548,14 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   // Twice the modelled wall: both edges of the web are rounded by half a wall.
   const double slotWeb = 2.0 * modelledWall(c);
   {
-    const Vec cuffCentre = elbow + d.forearmCuffAtFraction * forearmLength * fa;
+    PartModel part{.name = "forearm_link", .role = "forearm_link_and_cuff"};
+    const Vec cuffCentre =
+        centreOnLimb(c.skin, elbow + d.forearmCuffAtFraction * forearmLength * fa, fa, sideF,
+                     "forearm cuff", part.notes);
     const Vec cuffTop = cuffCentre - (0.5 * d.forearmCuffWidthMm - 2.0) * fa;
     const std::optional<Vec> end = limbSkinAlong(c.skin, cuffTop, sideF);
     if (!end)
       return fail(ErrorCode::LandmarkNotFound, "no skin under the forearm link at the cuff");
-    PartModel part{.name = "forearm_link", .role = "forearm_link_and_cuff"};
     part.layers.push_back(pathLayer(
         straightSkinPath(c.skin, s5->pointMm, *end, sideF, limbSkinAlong), stripHalfWidth(j5, c.o),
         {.startMm = j5.distalLayerMm,
@@ -507,8 +584,9 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     // joint: centred on P8 it would reach over the wrist crease onto the hand (and on the
     // synthetic subject over the arm's end cap, where its rim measured 2.59 mm), and block
     // wrist flexion.
-    const Vec centre = wrist - 0.5 * d.wristBandWidthMm * fa;
     PartModel part{.name = "wrist_bracelet", .role = "wrist_bracelet"};
+    const Vec centre = centreOnLimb(c.skin, wrist - 0.5 * d.wristBandWidthMm * fa, fa, sideF,
+                                    "wrist bracelet", part.notes);
     const std::vector<Vec> pts = bandSkinPoints(c.skin, centre, fa, sideF, d.wristBandWidthMm);
     part.layers.push_back(bandLayer(centre, fa, sideF, d.wristBandWidthMm, coverage, c.g,
                                     limbRadiusOf(pts, centre, fa)));

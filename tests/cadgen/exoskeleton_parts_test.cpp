@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 
@@ -214,6 +215,45 @@ TEST(ExoskeletonPartsBesideAnotherBodyPart, ForearmCuffAndBraceletStayOnTheForea
       nearest = std::min(nearest, (part.mesh.vertices.row(i).transpose() - ball.centreMm).norm());
     EXPECT_GT(nearest, ballRadius + 10.0) << part.record.name;
   }
+}
+
+// The bracelet goes round the forearm where the forearm is, when the wrist centre from the
+// landmarks lies off the forearm's centre (subject_a: a scan that lost the wrist's upper half;
+// subject_c: P8 outside the skin). Here P8 is moved 20 mm toward the side the band is centred
+// on, 8 mm inside the skin of a 28 mm forearm: a band coaxial with the elbow–wrist line covered
+// a cap of that side only and was flagged "FIT: … does not go round the limb".
+TEST(ExoskeletonPartsOffCentreWrist, TheBraceletIsCentredOnTheForearm) {
+  test::SyntheticSubject subject = test::syntheticSubject();
+  const Eigen::Vector3d elbow = subject.layout.joints.elbowMm,
+                        wrist = subject.layout.joints.wristMm;
+  const Eigen::Vector3d fa = (wrist - elbow).normalized();
+  const Eigen::Vector3d a5 = subject.layout.axes.a5.direction.normalized();
+  const Eigen::Vector3d side = (a5 - a5.dot(fa) * fa).normalized();
+  subject.layout.joints.wristMm = wrist + 20.0 * side;
+  Result<SkinSurface> skin = buildSkinSurface(subject.skin);
+  ASSERT_TRUE(skin) << skin.error().message;
+  Result<PartSet> set =
+      generateParts(*skin, subject.layout, {.voxelMm = 1.0, .onlyParts = {"wrist_bracelet"}});
+  ASSERT_TRUE(set) << set.error().message;
+  ASSERT_EQ(set->parts.size(), 1u);
+  const GeneratedPart& part = set->parts.front();
+  EXPECT_TRUE(part.record.gate.passed()) << gateText(part.record.gate);
+  bool centred = false;
+  for (const std::string& note : part.record.notes) {
+    EXPECT_FALSE(note.starts_with("FIT:")) << note;
+    centred = centred || note.find("centred on the limb's cross-section") != std::string::npos;
+  }
+  EXPECT_TRUE(centred);
+  // Around the true forearm axis (the synthetic forearm's is the elbow–wrist line), the band
+  // covers its 240° less the rounding of its ends.
+  const Eigen::Vector3d u = side, v = fa.cross(side);
+  std::vector<bool> bins(36, false);
+  for (Eigen::Index i = 0; i < part.mesh.vertexCount(); ++i) {
+    const Eigen::Vector3d q = part.mesh.vertices.row(i).transpose() - wrist;
+    const double a = std::atan2(q.dot(v), q.dot(u));
+    bins[std::size_t(std::clamp(int((a + M_PI) / (2.0 * M_PI) * 36.0), 0, 35))] = true;
+  }
+  EXPECT_GE(std::count(bins.begin(), bins.end(), true), 22);
 }
 
 }  // namespace
