@@ -387,7 +387,9 @@ PartModel linkBetween(const Context& c, std::string name, const JointStack& from
                                    .endMm = to.proximalLayerMm,
                                    .startBaseMm = floor(from.station.pointMm).first,
                                    .endBaseMm = floor(to.station.pointMm).first,
-                                   .holdStartMm = holdOver(from, c.o)},
+                                   .holdStartMm = holdOver(from, c.o),
+                                   .startHalfWidthMm = from.bossRadiusMm - 1.0,
+                                   .startNarrowMm = from.bossRadiusMm},
                                   floor));
   addDistalBoss(part, from, c.o);
   addProximalBoss(part, to, c.o);

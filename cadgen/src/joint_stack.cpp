@@ -302,7 +302,13 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     // height²) (on flat skin the horizontal distance, of gradient 1).
     const double height = (point - q).norm();
     const double lateral = std::sqrt(std::max(0.0, nearest * nearest - height * height));
-    LayerSample out{lateral - halfWidthMm, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
+    double width = halfWidthMm;
+    if (profile.startHalfWidthMm > 0.0) {
+      constexpr double kWidenMm = 10.0;
+      width = profile.startHalfWidthMm + (halfWidthMm - profile.startHalfWidthMm) *
+                                             smooth01((at - profile.startNarrowMm) / kWidenMm);
+    }
+    LayerSample out{lateral - width, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
     if (floor) {
       const auto [inner, slope] = floor(q);
       out.innerMm = inner, out.slope = slope;

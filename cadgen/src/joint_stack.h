@@ -80,6 +80,11 @@ struct LinkProfile {
   double startMm = 0.0, endMm = 0.0;
   double startBaseMm = 0.0, endBaseMm = 0.0;  // the floor each ramp descends to (tangentially)
   double holdStartMm = 0.0, holdEndMm = 0.0;
+  // The strip's half-width at its start when > 0, held up to `startNarrowMm` of arc and widened
+  // to the full half-width over the next kWidenMm: a strip that leaves a distal boss needs no
+  // flange around the boss (the boss is whole), and a flange that follows steep skin beside the
+  // boss stands up along the boss's side as a fin.
+  double startHalfWidthMm = 0.0, startNarrowMm = 0.0;
   // Steepest ramp slope. A smoothstep of slope k over rise Δ bends with radius L²/(6Δ); at 0.8
   // that was ~7 mm on the synthetic subject and the ramps measured 2.6–2.8 mm against 3 mm
   // (the √(1+k²) stretch is exact only for plane ramps); 0.5 bends ≥ 2.6 × farther.

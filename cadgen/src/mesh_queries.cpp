@@ -50,6 +50,27 @@ double rayLength(const Tree& tree, const TriangleIterator first, std::size_t sel
   return std::numeric_limits<double>::infinity();
 }
 
+// The faces at each vertex (compressed rows): faces start[v] … start[v + 1] − 1 of `faces`.
+struct VertexFaces {
+  std::vector<int> start;
+  std::vector<int> faces;
+};
+
+VertexFaces vertexFacesOf(const Mesh& mesh) {
+  VertexFaces out;
+  out.start.assign(static_cast<std::size_t>(mesh.vertexCount()) + 1, 0);
+  for (Eigen::Index i = 0; i < mesh.faceCount(); ++i)
+    for (int k = 0; k < 3; ++k) ++out.start[static_cast<std::size_t>(mesh.faces(i, k)) + 1];
+  for (std::size_t v = 0; v + 1 < out.start.size(); ++v) out.start[v + 1] += out.start[v];
+  out.faces.resize(static_cast<std::size_t>(out.start.back()));
+  std::vector<int> filled(out.start.begin(), out.start.end() - 1);
+  for (Eigen::Index i = 0; i < mesh.faceCount(); ++i)
+    for (int k = 0; k < 3; ++k)
+      out.faces[static_cast<std::size_t>(filled[static_cast<std::size_t>(mesh.faces(i, k))]++)] =
+          static_cast<int>(i);
+  return out;
+}
+
 // Odd number of crossings of a ray in a fixed, generic direction: the point is inside.
 bool contains(const Tree& tree, const Eigen::Vector3d& point) {
   const Ray ray(toPoint(point), Vector(0.5773, 0.5774, 0.5775));
@@ -63,6 +84,7 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
   ThicknessSamples out;
   out.wallMm.assign(n, std::numeric_limits<double>::infinity());
   out.gapMm.assign(n, std::numeric_limits<double>::infinity());
+  out.patchWallMm.assign(n, std::numeric_limits<double>::infinity());
   if (n == 0) return out;
   const std::vector<Triangle> triangles = trianglesOf(mesh);
   Tree tree(triangles.begin(), triangles.end());
@@ -74,23 +96,16 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
   // 3.3 mm plate), so a sliver takes all its neighbours' normals. A face of ordinary size keeps
   // the faces across a sharp edge (a box's sides, a knife edge) out of its average: those turn
   // more than 60° from it.
-  const Eigen::Index vertexCount = mesh.vertexCount();
   std::vector<Eigen::Vector3d> areaNormal(n);
-  std::vector<int> start(static_cast<std::size_t>(vertexCount) + 1, 0);
   for (Eigen::Index i = 0; i < mesh.faceCount(); ++i) {
     const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(i, 0));
     const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(i, 1));
     const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(i, 2));
     areaNormal[static_cast<std::size_t>(i)] = (b - a).cross(c - a);  // twice the area
-    for (int k = 0; k < 3; ++k) ++start[static_cast<std::size_t>(mesh.faces(i, k)) + 1];
   }
-  for (std::size_t v = 0; v < static_cast<std::size_t>(vertexCount); ++v) start[v + 1] += start[v];
-  std::vector<int> facesAt(static_cast<std::size_t>(start.back()));
-  std::vector<int> filled(start.begin(), start.end() - 1);
-  for (Eigen::Index i = 0; i < mesh.faceCount(); ++i)
-    for (int k = 0; k < 3; ++k)
-      facesAt[static_cast<std::size_t>(filled[static_cast<std::size_t>(mesh.faces(i, k))]++)] =
-          static_cast<int>(i);
+  const VertexFaces at = vertexFacesOf(mesh);
+  const std::vector<int>& start = at.start;
+  const std::vector<int>& facesAt = at.faces;
   const double cos60 = 0.5;
   // A sliver: less than a tenth of the median face's area (the mesher's faces are a voxel's
   // size, its slivers a hundredth of it; a CAD mesh's small faces are not noise, and its median
@@ -128,6 +143,38 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
     out.wallMm[f] = rayLength(tree, triangles.begin(), f, centroid, -nHat);
     out.gapMm[f] = rayLength(tree, triangles.begin(), f, centroid, nHat);
+  });
+  out.patchWallMm = wallsConfirmedByNeighbours(mesh, out.wallMm);
+  return out;
+}
+
+std::vector<double> wallsConfirmedByNeighbours(const Mesh& mesh,
+                                               const std::vector<double>& wallMm) {
+  const std::size_t n = static_cast<std::size_t>(mesh.faceCount());
+  std::vector<double> out(n, std::numeric_limits<double>::infinity());
+  if (wallMm.size() != n) return out;
+  const VertexFaces at = vertexFacesOf(mesh);
+  // A thin reading confirmed by a neighbour: f's wall, unless every face sharing a vertex with
+  // f measures thicker, then the thinnest of them. One face where the surface creases (a boss's
+  // foot, a slot's corner: normals turning by 30–120° within half a millimetre) can measure a
+  // few hundredths of a mm under the wall around it, a ray along an ill-defined normal
+  // (subject_a's inner ring: one face of 0.012 mm² at 2.95 mm among walls ≥ 3.0, subject_c's
+  // back plate one of 0.17 mm² at 2.96 mm; both modelled at 3.6 mm). A wall that is really thin
+  // is thin at its neighbours too, a notch along a line included (subject_a's shoulder link: 9
+  // faces under 3 mm, 8 with a thin neighbour, 2.34 mm; an area-weighted median over the
+  // neighbours, tried first, passed it at 3.09 mm).
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
+    if (!std::isfinite(wallMm[f])) return;
+    const Eigen::Index i = static_cast<Eigen::Index>(f);
+    double neighbour = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = static_cast<std::size_t>(mesh.faces(i, k));
+      for (int j = at.start[v]; j < at.start[v + 1]; ++j) {
+        const std::size_t g = static_cast<std::size_t>(at.faces[static_cast<std::size_t>(j)]);
+        if (g != f) neighbour = std::min(neighbour, wallMm[g]);
+      }
+    }
+    out[f] = std::isfinite(neighbour) ? std::max(wallMm[f], neighbour) : wallMm[f];
   });
   return out;
 }

@@ -156,22 +156,28 @@ GateReport gatePart(const Mesh& mesh, const GateOptions& options, ThicknessSampl
     return r;
   }
   ThicknessSamples t = measureThickness(mesh);
-  const Thinnest wall = thinnestOf(t.wallMm);
+  // The requested wall is judged over patches (a face and its neighbours, see
+  // ThicknessSamples::patchWallMm); the printer's resolution below, over single faces.
+  const Thinnest wall = thinnestOf(t.patchWallMm);
+  const Thinnest face = thinnestOf(t.wallMm);
   const Thinnest gap = thinnestOf(t.gapMm);
   if (std::isfinite(wall.value)) r.minWallMm = wall.value;
+  const std::string single = face.value < wall.value - 0.005
+                                 ? fmt::format("; thinnest single face {:.2f} mm", face.value)
+                                 : std::string();
   if (options.minWallMm <= 0.0)
     r.checks.push_back(passed(C::MinimumWall,
-                              fmt::format("no wall requested; thinnest wall {:.2f} mm at {}",
-                                          wall.value, at(centroid(mesh, wall.face))),
+                              fmt::format("no wall requested; thinnest wall {:.2f} mm at {}{}",
+                                          wall.value, at(centroid(mesh, wall.face)), single),
                               wall.value, 0.0));
   else if (wall.value >= options.minWallMm)
-    r.checks.push_back(
-        passed(C::MinimumWall,
-               fmt::format("thinnest wall {:.2f} mm ≥ {:.2f} mm", wall.value, options.minWallMm),
-               wall.value, options.minWallMm));
+    r.checks.push_back(passed(
+        C::MinimumWall,
+        fmt::format("thinnest wall {:.2f} mm ≥ {:.2f} mm{}", wall.value, options.minWallMm, single),
+        wall.value, options.minWallMm));
   else {
     long long below = 0;
-    for (double w : t.wallMm) below += w < options.minWallMm;
+    for (double w : t.patchWallMm) below += w < options.minWallMm;
     r.checks.push_back(
         failed(C::MinimumWall,
                fmt::format("thinnest wall {:.2f} mm < {:.2f} mm requested, at {} ({} faces below): "
@@ -181,21 +187,21 @@ GateReport gatePart(const Mesh& mesh, const GateOptions& options, ThicknessSampl
   }
 
   const double res = options.printerResolutionMm;
-  const double thinnest = std::min(wall.value, gap.value);
+  const double thinnest = std::min(face.value, gap.value);
   r.thinnestMm = thinnest;
   for (std::size_t f = 0; f < t.wallMm.size(); ++f)
     r.thinFaces += t.wallMm[f] < res || t.gapMm[f] < res;
   if (thinnest >= res)
     r.checks.push_back(
         passed(C::PrinterResolution,
-               fmt::format("thinnest wall {:.2f} mm, narrowest gap {} ≥ {:.2f} mm", wall.value,
+               fmt::format("thinnest wall {:.2f} mm, narrowest gap {} ≥ {:.2f} mm", face.value,
                            std::isfinite(gap.value) ? fmt::format("{:.2f} mm", gap.value)
                                                     : std::string("none"),
                            res),
                thinnest, res));
   else {
-    const bool isWall = wall.value <= gap.value;
-    const Thinnest& where = isWall ? wall : gap;
+    const bool isWall = face.value <= gap.value;
+    const Thinnest& where = isWall ? face : gap;
     r.checks.push_back(failed(
         C::PrinterResolution,
         fmt::format("{} of {:.2f} mm at {} is below the printer resolution {:.2f} mm ({} faces): "

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -125,6 +126,40 @@ TEST(PartGate, ObliqueHoleKnifeEdgeIsThickenedByRoundedEdges) {
       gated([&](const Eigen::Vector3d& p) { return subtractRound(plate(p), hole(p), 0.5 * t); });
   ASSERT_TRUE(rounded.minWallMm);
   EXPECT_GT(*rounded.minWallMm, 0.7 * t) << gateText(rounded);
+}
+
+// The gate's wall needs a thin reading confirmed by a neighbouring face: a lone face (a crease
+// whose normal is ill-defined, 2.95 mm among ≥ 3.24 mm on subject_a's inner ring) takes its
+// thinnest neighbour's wall; two neighbouring thin faces (a thin spot, a notch along a line)
+// keep theirs.
+TEST(PartGate, AThinWallMustBeThinAtANeighbouringFace) {
+  const Result<Mesh> mesh =
+      meshImplicit({.signedDistanceMm = [](const Eigen::Vector3d& p) { return p.norm() - 10.0; },
+                    .boundsMm = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-11),
+                                                    Eigen::Vector3d::Constant(11))},
+                   {.voxelMm = 1.0});
+  ASSERT_TRUE(mesh) << mesh.error().message;
+  const std::size_t n = static_cast<std::size_t>(mesh->faceCount());
+  ASSERT_GT(n, 100u);
+  std::vector<double> walls(n, 3.3);
+  walls[7] = 2.9;
+  std::vector<double> confirmed = wallsConfirmedByNeighbours(*mesh, walls);
+  ASSERT_EQ(confirmed.size(), n);
+  EXPECT_DOUBLE_EQ(confirmed[7], 3.3);  // lone: its thinnest neighbour's wall
+  EXPECT_DOUBLE_EQ(*std::min_element(confirmed.begin(), confirmed.end()), 3.3);
+  // A neighbour of face 7 (sharing a vertex) thin too: both keep their walls.
+  std::size_t neighbour = n;
+  for (std::size_t g = 0; g < n && neighbour == n; ++g)
+    for (int a = 0; a < 3 && neighbour == n; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (g != 7 && mesh->faces(Eigen::Index(g), a) == mesh->faces(7, b)) neighbour = g;
+  ASSERT_LT(neighbour, n);
+  walls[neighbour] = 2.8;
+  confirmed = wallsConfirmedByNeighbours(*mesh, walls);
+  EXPECT_DOUBLE_EQ(confirmed[7], 2.9);
+  EXPECT_DOUBLE_EQ(confirmed[neighbour], 2.9);  // its thinnest neighbour, face 7, confirms it
+  // Not one value per face: nothing is measured.
+  EXPECT_TRUE(std::isinf(wallsConfirmedByNeighbours(*mesh, {3.0})[0]));
 }
 
 }  // namespace
