@@ -345,6 +345,25 @@ double holdOver(const JointStack& j, const CadgenOptions& o) {
   return j.bossRadiusMm + 2.0 + o.runningGapMm + 2.0;
 }
 
+// A strip that leaves a distal boss starts inside the boss (R − 1) and widens beyond it: the
+// boss is whole, and a flange R + w + 1 wide around it followed the skin; where the skin rises
+// beside the boss (the back beside subject_a's J2) the flange stood up along the boss's side as
+// a fin, 2.13 mm at its crest.
+LinkProfile leavingDistalBoss(LinkProfile p, const JointStack& j) {
+  p.startHalfWidthMm = j.bossRadiusMm - 1.0;
+  p.startNarrowMm = j.bossRadiusMm;
+  return p;
+}
+
+// A strip that reaches a proximal boss holds the boss's underside (in the strip's wall) and its
+// rim's round beyond it, no more: the wider flange curled up with the skin beyond the boss (a
+// crest of 1.93 mm beyond J2 on the clavicle link of a female_p5 mannequin's simulated scan).
+LinkProfile reachingProximalBoss(LinkProfile p, const JointStack& j, const Context& c) {
+  p.endHalfWidthMm = j.bossRadiusMm + 0.5 * modelledWall(c) + 0.5;
+  p.endNarrowMm = j.bossRadiusMm;
+  return p;
+}
+
 Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
   PartModel part{.name = "back_plate", .role = "back_plate"};
   const DeviceDimensions& d = c.o.dimensions;
@@ -381,16 +400,14 @@ PartModel linkBetween(const Context& c, std::string name, const JointStack& from
                       const JointStack& to, std::vector<Vec> path, const LayerFloor& floor) {
   PartModel part{.name = name, .role = name};
   const double layer = from.distalLayerMm;
-  part.layers.push_back(pathLayer(path,
-                                  std::max(stripHalfWidth(from, c.o), stripHalfWidth(to, c.o)),
-                                  {.startMm = layer,
-                                   .endMm = to.proximalLayerMm,
-                                   .startBaseMm = floor(from.station.pointMm).first,
-                                   .endBaseMm = floor(to.station.pointMm).first,
-                                   .holdStartMm = holdOver(from, c.o),
-                                   .startHalfWidthMm = from.bossRadiusMm - 1.0,
-                                   .startNarrowMm = from.bossRadiusMm},
-                                  floor));
+  const LinkProfile profile{.startMm = layer,
+                            .endMm = to.proximalLayerMm,
+                            .startBaseMm = floor(from.station.pointMm).first,
+                            .endBaseMm = floor(to.station.pointMm).first,
+                            .holdStartMm = holdOver(from, c.o)};
+  part.layers.push_back(
+      pathLayer(path, std::max(stripHalfWidth(from, c.o), stripHalfWidth(to, c.o)),
+                reachingProximalBoss(leavingDistalBoss(profile, from), to, c), floor));
   addDistalBoss(part, from, c.o);
   addProximalBoss(part, to, c.o);
   std::vector<Vec> ext = path;
@@ -482,12 +499,13 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     PartModel part{.name = "upper_arm_link", .role = "upper_arm_link"};
     part.layers.push_back(pathLayer(
         straightSkinPath(c.skin, s4->pointMm, *end, side4, limbSkinAlong), stripHalfWidth(j4, c.o),
-        {.startMm = j4.distalLayerMm,
-         .endMm = endLayer,
-         .startBaseMm = floor(s4->pointMm).first,
-         .endBaseMm = floor(*end).first,
-         .holdStartMm = holdOver(j4, c.o),
-         .holdEndMm = 4.0},
+        leavingDistalBoss({.startMm = j4.distalLayerMm,
+                           .endMm = endLayer,
+                           .startBaseMm = floor(s4->pointMm).first,
+                           .endBaseMm = floor(*end).first,
+                           .holdStartMm = holdOver(j4, c.o),
+                           .holdEndMm = 4.0},
+                          j4),
         floor));
     addDistalBoss(part, j4, c.o);
     part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
@@ -514,11 +532,12 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
     part.layers.push_back(
         pathLayer(straightSkinPath(c.skin, *start, s5->pointMm, side5, limbSkinAlong),
                   stripHalfWidth(j5, c.o),
-                  {.startMm = startLayer,
-                   .endMm = j5.proximalLayerMm,
-                   .startBaseMm = floor(*start).first,
-                   .endBaseMm = floor(s5->pointMm).first,
-                   .holdStartMm = 4.0},
+                  reachingProximalBoss({.startMm = startLayer,
+                                        .endMm = j5.proximalLayerMm,
+                                        .startBaseMm = floor(*start).first,
+                                        .endBaseMm = floor(s5->pointMm).first,
+                                        .holdStartMm = 4.0},
+                                       j5, c),
                   floor));
     part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerA));
     addProximalBoss(part, j5, c.o);
@@ -560,11 +579,12 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
       return fail(ErrorCode::LandmarkNotFound, "no skin under the forearm link at the cuff");
     part.layers.push_back(pathLayer(
         straightSkinPath(c.skin, s5->pointMm, *end, sideF, limbSkinAlong), stripHalfWidth(j5, c.o),
-        {.startMm = j5.distalLayerMm,
-         .endMm = c.g,
-         .startBaseMm = floor(s5->pointMm).first,
-         .endBaseMm = floor(*end).first,
-         .holdStartMm = holdOver(j5, c.o)},
+        leavingDistalBoss({.startMm = j5.distalLayerMm,
+                           .endMm = c.g,
+                           .startBaseMm = floor(s5->pointMm).first,
+                           .endBaseMm = floor(*end).first,
+                           .holdStartMm = holdOver(j5, c.o)},
+                          j5),
         floor));
     std::vector<Vec> pts = bandSkinPoints(c.skin, cuffCentre, fa, sideF, d.forearmCuffWidthMm);
     part.layers.push_back(bandLayer(cuffCentre, fa, sideF, d.forearmCuffWidthMm, coverage, c.g,

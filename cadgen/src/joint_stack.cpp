@@ -303,11 +303,15 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     const double height = (point - q).norm();
     const double lateral = std::sqrt(std::max(0.0, nearest * nearest - height * height));
     double width = halfWidthMm;
-    if (profile.startHalfWidthMm > 0.0) {
-      constexpr double kWidenMm = 10.0;
-      width = profile.startHalfWidthMm + (halfWidthMm - profile.startHalfWidthMm) *
-                                             smooth01((at - profile.startNarrowMm) / kWidenMm);
-    }
+    constexpr double kWidenMm = 10.0;
+    if (profile.startHalfWidthMm > 0.0)
+      width = std::min(
+          width, profile.startHalfWidthMm + (halfWidthMm - profile.startHalfWidthMm) *
+                                                smooth01((at - profile.startNarrowMm) / kWidenMm));
+    if (profile.endHalfWidthMm > 0.0)
+      width = std::min(width, profile.endHalfWidthMm +
+                                  (halfWidthMm - profile.endHalfWidthMm) *
+                                      smooth01((total - at - profile.endNarrowMm) / kWidenMm));
     LayerSample out{lateral - width, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
     if (floor) {
       const auto [inner, slope] = floor(q);

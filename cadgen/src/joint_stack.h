@@ -85,6 +85,9 @@ struct LinkProfile {
   // flange around the boss (the boss is whole), and a flange that follows steep skin beside the
   // boss stands up along the boss's side as a fin.
   double startHalfWidthMm = 0.0, startNarrowMm = 0.0;
+  // The same at the strip's end (a proximal boss, whose underside lies in the strip's wall and
+  // needs the strip around it, but no wider than its rim's round beyond it).
+  double endHalfWidthMm = 0.0, endNarrowMm = 0.0;
   // Steepest ramp slope. A smoothstep of slope k over rise Δ bends with radius L²/(6Δ); at 0.8
   // that was ~7 mm on the synthetic subject and the ramps measured 2.6–2.8 mm against 3 mm
   // (the √(1+k²) stretch is exact only for plane ramps); 0.5 bends ≥ 2.6 × farther.
