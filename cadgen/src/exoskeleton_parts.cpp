@@ -244,6 +244,7 @@ std::optional<Vec> limbSectionCentre(const SkinSurface& skin, const Vec& p, cons
     if (skin.signedDistanceMm(c) > -1.0) return std::nullopt;
   }
   constexpr int kRays = 48;
+  bool leftTheLimb = false;
   for (int round = 0; round < 8; ++round) {
     std::array<Eigen::Vector2d, kRays> ring;
     for (int k = 0; k < kRays; ++k) {
@@ -253,14 +254,16 @@ std::optional<Vec> limbSectionCentre(const SkinSurface& skin, const Vec& p, cons
       if (!hit) return std::nullopt;
       ring[std::size_t(k)] = *hit * Eigen::Vector2d(std::cos(a), std::sin(a));
     }
-    // A ray that runs far beyond the others has left the limb (into another body part where
-    // the skin of the two meets): no section of this limb alone here.
+    // A ray from the settled centre that runs far beyond the others has left the limb (into
+    // another body part where the skin of the two meets): no section of this limb alone here.
+    // (From the first, off-centre points the rays of one limb differ by more: 32 against a
+    // median of 12 mm on a female_p95 wrist.)
     std::array<double, kRays> reach;
     for (int k = 0; k < kRays; ++k) reach[std::size_t(k)] = ring[std::size_t(k)].norm();
     std::nth_element(reach.begin(), reach.begin() + kRays / 2, reach.end());
     const double median = reach[kRays / 2];
-    for (const Eigen::Vector2d& s : ring)
-      if (s.norm() > 2.5 * median) return std::nullopt;
+    leftTheLimb = std::any_of(ring.begin(), ring.end(),
+                              [&](const Eigen::Vector2d& s) { return s.norm() > 2.5 * median; });
     double area = 0.0;
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (int k = 0; k < kRays; ++k) {
@@ -274,11 +277,10 @@ std::optional<Vec> limbSectionCentre(const SkinSurface& skin, const Vec& p, cons
     centroid /= 3.0 * area;
     const Vec next = c + centroid.x() * u + centroid.y() * v;
     if (skin.signedDistanceMm(next) >= 0.0) return std::nullopt;
-    const bool settled = centroid.norm() < 0.25;
+    if (centroid.norm() < 0.25) return leftTheLimb ? std::nullopt : std::optional<Vec>(c);
     c = next;
-    if (settled) break;
   }
-  return c;
+  return std::nullopt;  // not settled
 }
 
 // A cuff's centre: the limb's section centre near `nominal` (see limbSectionCentre), with a
