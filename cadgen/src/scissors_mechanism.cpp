@@ -186,10 +186,11 @@ Result<ScissorsLayout> layoutScissors(const ScissorsDesign& d) {
 
   // The bearing: its outer ring in a housing of angular radius β at the smallest housing radius
   // (layer 0), a pin of its bore in a pin end at the smallest pin-end radius (layer 1), its
-  // width within a layer less a 1 mm floor.
+  // width within a layer less a floor of the requested wall: the seat's floor is a wall of the
+  // part (a 1 mm floor failed the 2 mm wall on every link with a housing, 1.01 mm measured).
   const double housingR = l.layerInnerRadiusMm(0) * std::sin(d.betaRad);
   const double pinR = l.layerInnerRadiusMm(1) * std::sin(l.pinEndRad);
-  const double maxWidth = d.layerThicknessMm - 1.0;
+  const double maxWidth = d.layerThicknessMm - d.minWallMm;
   if (d.bearing == "auto") {
     const std::optional<Bearing> b = largestFitting(housingR, pinR, maxWidth, d.minWallMm);
     if (!b)

@@ -44,8 +44,8 @@ json runDesign(const std::vector<std::string>& extra, test::CliResult* raw = nul
 }
 
 // A design that ran every stage: exit 0, or exit 4 because parts failed the print gate (the
-// parts are then not written as printable files, and parts.json and the report say why; the
-// serial part set does not pass the gate yet, see docs/cadgen.md "Known gaps").
+// parts are then not written as printable files, and parts.json and the report say why; these
+// runs use a 2 mm voxel, too coarse for 3 mm walls, so parts may fail).
 bool designedThrough(const json& doc, int exitCode) {
   if (exitCode == 0) return doc.value("status", "") == "ok";
   return exitCode == 4 && doc.contains("error") && doc["error"]["code"] == "part_failed_gate";
@@ -118,38 +118,35 @@ TEST(DesignCli, DISABLED_LandmarksAreFoundOnEverySample) {
   }
 }
 
-// The acceptance aim of issues 7 and 8: every part of every sample through the print gate.
-// Disabled until the serial part set passes it (docs/cadgen.md, "Known gaps").
-TEST(DesignCli, DISABLED_EverySamplesPartsPassThePrintGate) {
-  for (const fs::path& scan : samples()) {
+// The acceptance of issue 7 (and 8): every part of every committed sample through the print
+// gate and the fit check, at the default 1 mm voxel (the other tests' 2 mm is too coarse for
+// 3 mm walls), all nine written, and `exofit design` ends with exit 0 (docs/cadgen.md).
+TEST(DesignCli, EverySamplesWholePartSetPassesThePrintGate) {
+  const auto scans = samples();
+  ASSERT_EQ(scans.size(), 3u) << "samples/subject_{a,b,c}.ply are committed";
+  for (const fs::path& scan : scans) {
+    SCOPED_TRACE(scan.filename().string());
     test::TempDir dir("exofit_design_gate");
-    test::CliResult r;
-    const json doc = runDesign({scan.string(), "--out", (dir / "out").string()}, &r);
-    EXPECT_EQ(r.exitCode, 0) << scan << r.err;
-    EXPECT_EQ(doc["figures"]["gate_failures"].get<int>(), 0) << scan;
+    const test::CliResult r = test::runCli(
+        {"design", scan.string(), "--out", (dir / "out").string(), "--poses", "20000", "--json"});
+    ASSERT_NE(r.exitCode, -1) << "exofit design crashed: " << r.err;
+    const json doc = json::parse(r.out, nullptr, false);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(doc["figures"]["gate_failures"].get<int>(), 0);
+    const json parts = json::parse(test::readBytes(dir / "out" / "parts.json"));
+    int written = 0;
+    for (const json& p : parts["parts"]) {
+      EXPECT_TRUE(p["gate"]["passed"].get<bool>()) << p["name"];
+      if (p["fit"].is_object()) {
+        EXPECT_TRUE(p["fit"]["passed"].get<bool>()) << p["name"];
+      }
+      for (const json& note : p["notes"])
+        EXPECT_FALSE(note.get<std::string>().starts_with("FIT:")) << p["name"] << ": " << note;
+      if (p["file"].is_string()) written += fs::exists(dir / "out" / p["file"].get<std::string>());
+    }
+    EXPECT_EQ(written, 9);
+    EXPECT_TRUE(fs::is_regular_file(dir / "out" / "assembly.3mf"));
   }
-}
-
-// What holds of that aim so far: subject_b's whole serial part set (nine parts) passes the gate
-// and the fit check at the default 1 mm voxel (the other tests' 2 mm is too coarse for 3 mm
-// walls), and `exofit design` ends with exit 0 (docs/cadgen.md, "Walls, third round").
-TEST(DesignCli, SubjectBsWholePartSetPassesThePrintGate) {
-  const fs::path scan = kSamples / "subject_b.ply";
-  ASSERT_TRUE(fs::exists(scan)) << scan;
-  test::TempDir dir("exofit_design_gate_b");
-  const test::CliResult r = test::runCli(
-      {"design", scan.string(), "--out", (dir / "out").string(), "--poses", "20000", "--json"});
-  ASSERT_NE(r.exitCode, -1) << "exofit design crashed: " << r.err;
-  const json doc = json::parse(r.out, nullptr, false);
-  EXPECT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_EQ(doc["figures"]["gate_failures"].get<int>(), 0);
-  const json parts = json::parse(test::readBytes(dir / "out" / "parts.json"));
-  int written = 0;
-  for (const json& p : parts["parts"]) {
-    EXPECT_TRUE(p["gate"]["passed"].get<bool>()) << p["name"];
-    if (p["file"].is_string()) written += fs::exists(dir / "out" / p["file"].get<std::string>());
-  }
-  EXPECT_EQ(written, 9);
 }
 
 TEST(DesignCli, SecondRunReusesEveryStageAndWritesTheSameBytes) {
