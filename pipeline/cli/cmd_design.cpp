@@ -58,7 +58,8 @@ nlohmann::json figuresJson(const pipeline::DesignFigures& f) {
           {"p0", f.p0},
           {"p1", f.p1},
           {"part_count", f.partCount},
-          {"gate_failures", f.gateFailures}};
+          {"gate_failures", f.gateFailures},
+          {"fit_failures", f.fitFailures}};
 }
 
 int runDesignCommand(const DesignCommandOptions& o) {

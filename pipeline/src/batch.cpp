@@ -236,7 +236,7 @@ void writeSummaries(const fs::path& outDir, const std::vector<BatchOutcome>& out
   std::string csv =
       "subject,status,exit_code,error_code,message,side,d1_mm,d2_mm,d3_mm,d4_mm,t_mm,"
       "landmark_status,p0,p1,human_volume_m3,device_volume_m3,part_count,gate_failures,"
-      "landmarks_s,params_s,workspace_s,parts_s,report_s,total_s,report\n";
+      "fit_failures,landmarks_s,params_s,workspace_s,parts_s,report_s,total_s,report\n";
   ReportDocument index;
   index.title = "exofit batch";
   int ok = 0, failed = 0, skipped = 0;
@@ -259,14 +259,14 @@ void writeSummaries(const fs::path& outDir, const std::vector<BatchOutcome>& out
             ? std::string()
             : fs::path(safeName(o.subject.subject)).append("report.html").generic_string();
     csv += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},"
-        "{:.2f},{}\n",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.2f},{:.2f},{:.2f},{:.2f},"
+        "{:.2f},{:.2f},{}\n",
         csvField(o.subject.subject), batchStatusName(o.status), o.exitCode, o.errorCode,
         csvField(o.message), f.value("side", ""), dAt(0), dAt(1), dAt(2), dAt(3), num("t_mm"),
         f.value("landmark_status", ""), num("p0"), num("p1"), num("human_volume_m3"),
-        num("device_volume_m3"), num("part_count"), num("gate_failures"), stageSeconds["landmarks"],
-        stageSeconds["params"], stageSeconds["workspace"], stageSeconds["parts"],
-        stageSeconds["report"], o.seconds, reportRel);
+        num("device_volume_m3"), num("part_count"), num("gate_failures"), num("fit_failures"),
+        stageSeconds["landmarks"], stageSeconds["params"], stageSeconds["workspace"],
+        stageSeconds["parts"], stageSeconds["report"], o.seconds, reportRel);
     (o.status == BatchStatus::Ok ? ok : o.status == BatchStatus::Failed ? failed : skipped) += 1;
     table.rows.push_back({o.subject.subject, std::string(batchStatusName(o.status)),
                           f.contains("p0") ? fmt::format("{:.2f}", f["p0"].get<double>()) : "",

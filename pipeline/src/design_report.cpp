@@ -455,7 +455,14 @@ DesignFigures figuresOf(const Folder& f) {
   if (f.parts)
     for (const json& p : f.parts->value("parts", json::array())) {
       ++out.partCount;
-      if (!p.value("gate", json::object()).value("passed", false)) ++out.gateFailures;
+      if (!p.value("gate", json::object()).value("passed", false)) {
+        ++out.gateFailures;
+        continue;
+      }
+      bool fits = !p.contains("fit") || !p["fit"].is_object() || p["fit"].value("passed", true);
+      for (const json& note : p.value("notes", json::array()))
+        fits = fits && !(note.is_string() && note.get<std::string>().starts_with("FIT:"));
+      if (!fits) ++out.fitFailures;
     }
   return out;
 }
@@ -481,15 +488,17 @@ Result<StageOutput> runReportStage(StageContext& c, const DesignResult& soFar) {
     doc.statusText =
         fmt::format("Stopped at the {} stage: {}", designStageName(failed->stage), failed->note);
   } else {
-    doc.status = figures.gateFailures > 0 || figures.landmarkStatus != "ok" ? 2 : 1;
+    doc.status =
+        figures.gateFailures > 0 || figures.fitFailures > 0 || figures.landmarkStatus != "ok" ? 2
+                                                                                              : 1;
     bool partsRun = true;
     for (const StageRun& r : soFar.stages)
       if (r.stage == DesignStage::Parts && r.outcome == StageOutcome::NotRun) partsRun = false;
     doc.statusText = fmt::format(
         "{} arm · landmarks {} · P(0) {:.2f}, P(1) {:.2f} · {}", figures.side,
         figures.landmarkStatus == "ok" ? "found" : "found, some doubtful", figures.p0, figures.p1,
-        partsRun ? fmt::format("{} parts, {} failing the print gate", figures.partCount,
-                               figures.gateFailures)
+        partsRun ? fmt::format("{} parts, {} failing the print gate, {} the skin fit",
+                               figures.partCount, figures.gateFailures, figures.fitFailures)
                  : std::string("parts not made (--skip-parts)"));
   }
   addScanAndLandmarks(c, f, doc);

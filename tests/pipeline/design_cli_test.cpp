@@ -96,8 +96,10 @@ TEST(DesignCli, EverySampleEndToEnd) {
     }
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / "parts.json"));
     EXPECT_GT(doc["figures"]["part_count"].get<int>(), 0);
-    // Exit 0 exactly when every part passed the gate (and then the assembly is written).
-    EXPECT_EQ(r.exitCode == 0, doc["figures"]["gate_failures"].get<int>() == 0);
+    // Exit 0 exactly when every part passed the gate and the skin fit (and then the assembly
+    // is written).
+    EXPECT_EQ(r.exitCode == 0, doc["figures"]["gate_failures"].get<int>() == 0 &&
+                                   doc["figures"]["fit_failures"].get<int>() == 0);
     if (r.exitCode == 0) {
       EXPECT_TRUE(fs::is_regular_file(dir / "out" / "assembly.3mf"));
     }
@@ -133,6 +135,7 @@ TEST(DesignCli, EverySamplesWholePartSetPassesThePrintGate) {
     const json doc = json::parse(r.out, nullptr, false);
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(doc["figures"]["gate_failures"].get<int>(), 0);
+    EXPECT_EQ(doc["figures"]["fit_failures"].get<int>(), 0);
     const json parts = json::parse(test::readBytes(dir / "out" / "parts.json"));
     int written = 0;
     for (const json& p : parts["parts"]) {
@@ -286,6 +289,7 @@ TEST(BatchCli, ContinuesPastABrokenScanAndResumes) {
   }
   const auto csv = test::lines(test::readBytes(dir / "out" / "summary.csv"));
   ASSERT_EQ(csv.size(), 4u);
+  EXPECT_NE(csv[0].find(",part_count,gate_failures,fit_failures,"), std::string::npos) << csv[0];
   EXPECT_EQ(csv[2].rfind("broken,failed,3,", 0), 0u) << csv[2];
   EXPECT_TRUE(fs::exists(dir / "out" / "index.html"));
   // Resuming skips the subjects that are done and runs the others again.

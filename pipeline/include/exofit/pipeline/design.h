@@ -75,6 +75,7 @@ struct DesignFigures {
   double p0 = 0.0, p1 = 0.0;  // of the device variant in DEVICE.json (coronal default)
   int partCount = 0;
   int gateFailures = 0;
+  int fitFailures = 0;  // parts through the gate whose skin fit fails or that carry a FIT note
 };
 
 struct DesignResult {
