@@ -227,9 +227,10 @@ double limbRadiusOf(const std::vector<Vec>& skinPoints, const Vec& axisPoint, co
 // the limb, repeated until it settles. A cuff is a passive band (the spec's "bracelet cuff
 // around the forearm at P8", no joint axis): it goes round the limb where the limb is. The
 // point from the landmarks can lie off the limb's centre, or outside the limb, where the scan
-// lost part of the wrist (subject_a: 16 mm off a 22 mm limb, subject_c: outside it), and a band
-// coaxial with it then covers one side of the limb only. Empty when no point inside the limb is
-// found near `p` or a ray finds no skin.
+// lost part of the wrist (subject_a: 6.2 mm inside a 22 mm forearm, subject_c: 6.1 mm outside
+// it), and a band coaxial with it then covers one side of the limb only. Empty when no point
+// inside the limb is found near `p`, a ray finds no skin, the centre does not settle in 8
+// rounds or the settled section runs into another body part.
 std::optional<Vec> limbSectionCentre(const SkinSurface& skin, const Vec& p, const Vec& axisDir,
                                      const Vec& ref) {
   const Vec u = perpendicular(ref, axisDir), v = axisDir.cross(u);
