@@ -302,16 +302,15 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     // height²) (on flat skin the horizontal distance, of gradient 1).
     const double height = (point - q).norm();
     const double lateral = std::sqrt(std::max(0.0, nearest * nearest - height * height));
-    double width = halfWidthMm;
+    // Narrowed at an end: `narrow` up to `hold` of arc from that end, widening over kWidenMm.
     constexpr double kWidenMm = 10.0;
-    if (profile.startHalfWidthMm > 0.0)
-      width = std::min(
-          width, profile.startHalfWidthMm + (halfWidthMm - profile.startHalfWidthMm) *
-                                                smooth01((at - profile.startNarrowMm) / kWidenMm));
-    if (profile.endHalfWidthMm > 0.0)
-      width = std::min(width, profile.endHalfWidthMm +
-                                  (halfWidthMm - profile.endHalfWidthMm) *
-                                      smooth01((total - at - profile.endNarrowMm) / kWidenMm));
+    auto atEnd = [&](double narrow, double hold, double arcFromEnd) {
+      return narrow > 0.0
+                 ? narrow + (halfWidthMm - narrow) * smooth01((arcFromEnd - hold) / kWidenMm)
+                 : halfWidthMm;
+    };
+    const double width = std::min(atEnd(profile.startHalfWidthMm, profile.startNarrowMm, at),
+                                  atEnd(profile.endHalfWidthMm, profile.endNarrowMm, total - at));
     LayerSample out{lateral - width, std::max(profile.startBaseMm, profile.endBaseMm), 0.0};
     if (floor) {
       const auto [inner, slope] = floor(q);

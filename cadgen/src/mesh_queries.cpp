@@ -71,6 +71,36 @@ VertexFaces vertexFacesOf(const Mesh& mesh) {
   return out;
 }
 
+// wallsConfirmedByNeighbours with the vertex → faces table already built.
+std::vector<double> confirmedWalls(const Mesh& mesh, const VertexFaces& at,
+                                   const std::vector<double>& wallMm) {
+  const std::size_t n = static_cast<std::size_t>(mesh.faceCount());
+  std::vector<double> out(n, std::numeric_limits<double>::infinity());
+  // A thin reading confirmed by a neighbour: f's wall, unless every face sharing a vertex with
+  // f measures thicker, then the thinnest of them. One face where the surface creases (a boss's
+  // foot, a slot's corner: normals turning by 30–120° within half a millimetre) can measure a
+  // few hundredths of a mm under the wall around it, a ray along an ill-defined normal
+  // (subject_a's inner ring: one face of 0.012 mm² at 2.95 mm among neighbours ≥ 3.24 mm,
+  // subject_c's back plate one of 0.17 mm² at 2.96 mm among ≥ 3.36; both modelled at 3.6 mm). A
+  // wall that is really thin is thin at its neighbours too, a notch along a line included
+  // (subject_a's shoulder link: 9 faces under 3 mm, 8 with a thin neighbour, 2.34 mm; an
+  // area-weighted median over the neighbours, tried first, passed it at 3.09 mm).
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
+    if (!std::isfinite(wallMm[f])) return;
+    const Eigen::Index i = static_cast<Eigen::Index>(f);
+    double neighbour = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = static_cast<std::size_t>(mesh.faces(i, k));
+      for (int j = at.start[v]; j < at.start[v + 1]; ++j) {
+        const std::size_t g = static_cast<std::size_t>(at.faces[static_cast<std::size_t>(j)]);
+        if (g != f) neighbour = std::min(neighbour, wallMm[g]);
+      }
+    }
+    out[f] = std::isfinite(neighbour) ? std::max(wallMm[f], neighbour) : wallMm[f];
+  });
+  return out;
+}
+
 // Odd number of crossings of a ray in a fixed, generic direction: the point is inside.
 bool contains(const Tree& tree, const Eigen::Vector3d& point) {
   const Ray ray(toPoint(point), Vector(0.5773, 0.5774, 0.5775));
@@ -84,7 +114,7 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
   ThicknessSamples out;
   out.wallMm.assign(n, std::numeric_limits<double>::infinity());
   out.gapMm.assign(n, std::numeric_limits<double>::infinity());
-  out.patchWallMm.assign(n, std::numeric_limits<double>::infinity());
+  out.confirmedWallMm.assign(n, std::numeric_limits<double>::infinity());
   if (n == 0) return out;
   const std::vector<Triangle> triangles = trianglesOf(mesh);
   Tree tree(triangles.begin(), triangles.end());
@@ -144,39 +174,16 @@ ThicknessSamples measureThickness(const Mesh& mesh) {
     out.wallMm[f] = rayLength(tree, triangles.begin(), f, centroid, -nHat);
     out.gapMm[f] = rayLength(tree, triangles.begin(), f, centroid, nHat);
   });
-  out.patchWallMm = wallsConfirmedByNeighbours(mesh, out.wallMm);
+  out.confirmedWallMm = confirmedWalls(mesh, at, out.wallMm);
   return out;
 }
 
 std::vector<double> wallsConfirmedByNeighbours(const Mesh& mesh,
                                                const std::vector<double>& wallMm) {
-  const std::size_t n = static_cast<std::size_t>(mesh.faceCount());
-  std::vector<double> out(n, std::numeric_limits<double>::infinity());
-  if (wallMm.size() != n) return out;
-  const VertexFaces at = vertexFacesOf(mesh);
-  // A thin reading confirmed by a neighbour: f's wall, unless every face sharing a vertex with
-  // f measures thicker, then the thinnest of them. One face where the surface creases (a boss's
-  // foot, a slot's corner: normals turning by 30–120° within half a millimetre) can measure a
-  // few hundredths of a mm under the wall around it, a ray along an ill-defined normal
-  // (subject_a's inner ring: one face of 0.012 mm² at 2.95 mm among walls ≥ 3.0, subject_c's
-  // back plate one of 0.17 mm² at 2.96 mm; both modelled at 3.6 mm). A wall that is really thin
-  // is thin at its neighbours too, a notch along a line included (subject_a's shoulder link: 9
-  // faces under 3 mm, 8 with a thin neighbour, 2.34 mm; an area-weighted median over the
-  // neighbours, tried first, passed it at 3.09 mm).
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t f) {
-    if (!std::isfinite(wallMm[f])) return;
-    const Eigen::Index i = static_cast<Eigen::Index>(f);
-    double neighbour = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t v = static_cast<std::size_t>(mesh.faces(i, k));
-      for (int j = at.start[v]; j < at.start[v + 1]; ++j) {
-        const std::size_t g = static_cast<std::size_t>(at.faces[static_cast<std::size_t>(j)]);
-        if (g != f) neighbour = std::min(neighbour, wallMm[g]);
-      }
-    }
-    out[f] = std::isfinite(neighbour) ? std::max(wallMm[f], neighbour) : wallMm[f];
-  });
-  return out;
+  if (wallMm.size() != static_cast<std::size_t>(mesh.faceCount()))
+    return std::vector<double>(static_cast<std::size_t>(mesh.faceCount()),
+                               std::numeric_limits<double>::infinity());
+  return confirmedWalls(mesh, vertexFacesOf(mesh), wallMm);
 }
 
 Mesh wallMap(const Mesh& mesh, const ThicknessSamples& thickness, double requiredMm) {

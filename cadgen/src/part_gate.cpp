@@ -156,9 +156,9 @@ GateReport gatePart(const Mesh& mesh, const GateOptions& options, ThicknessSampl
     return r;
   }
   ThicknessSamples t = measureThickness(mesh);
-  // The requested wall is judged over patches (a face and its neighbours, see
-  // ThicknessSamples::patchWallMm); the printer's resolution below, over single faces.
-  const Thinnest wall = thinnestOf(t.patchWallMm);
+  // The requested wall is judged on walls confirmed by a neighbouring face (see
+  // ThicknessSamples::confirmedWallMm); the printer's resolution below, face by face.
+  const Thinnest wall = thinnestOf(t.confirmedWallMm);
   const Thinnest face = thinnestOf(t.wallMm);
   const Thinnest gap = thinnestOf(t.gapMm);
   if (std::isfinite(wall.value)) r.minWallMm = wall.value;
@@ -177,7 +177,7 @@ GateReport gatePart(const Mesh& mesh, const GateOptions& options, ThicknessSampl
         wall.value, options.minWallMm));
   else {
     long long below = 0;
-    for (double w : t.patchWallMm) below += w < options.minWallMm;
+    for (double w : t.confirmedWallMm) below += w < options.minWallMm;
     r.checks.push_back(
         failed(C::MinimumWall,
                fmt::format("thinnest wall {:.2f} mm < {:.2f} mm requested, at {} ({} faces below): "

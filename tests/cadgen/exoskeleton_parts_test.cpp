@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 
 #include "cylinder_fit.h"
 #include "exofit/cadgen/part_gate.h"
@@ -221,7 +222,8 @@ TEST(ExoskeletonPartsBesideAnotherBodyPart, ForearmCuffAndBraceletStayOnTheForea
 // landmarks lies off the forearm's centre (subject_a: a scan that lost the wrist's upper half;
 // subject_c: P8 outside the skin). Here P8 is moved 20 mm toward the side the band is centred
 // on, 8 mm inside the skin of a 28 mm forearm: a band coaxial with the elbow–wrist line covered
-// a cap of that side only and was flagged "FIT: … does not go round the limb".
+// a cap of that side only (18 of the 36 10° sectors round the forearm, measured without the
+// centring).
 TEST(ExoskeletonPartsOffCentreWrist, TheBraceletIsCentredOnTheForearm) {
   test::SyntheticSubject subject = test::syntheticSubject();
   const Eigen::Vector3d elbow = subject.layout.joints.elbowMm,
@@ -247,11 +249,12 @@ TEST(ExoskeletonPartsOffCentreWrist, TheBraceletIsCentredOnTheForearm) {
   // Around the true forearm axis (the synthetic forearm's is the elbow–wrist line), the band
   // covers its 240° less the rounding of its ends.
   const Eigen::Vector3d u = side, v = fa.cross(side);
+  constexpr double pi = std::numbers::pi;
   std::vector<bool> bins(36, false);
   for (Eigen::Index i = 0; i < part.mesh.vertexCount(); ++i) {
     const Eigen::Vector3d q = part.mesh.vertices.row(i).transpose() - wrist;
     const double a = std::atan2(q.dot(v), q.dot(u));
-    bins[std::size_t(std::clamp(int((a + M_PI) / (2.0 * M_PI) * 36.0), 0, 35))] = true;
+    bins[std::size_t(std::clamp(int((a + pi) / (2.0 * pi) * 36.0), 0, 35))] = true;
   }
   EXPECT_GE(std::count(bins.begin(), bins.end(), true), 22);
 }

@@ -22,18 +22,18 @@ namespace exofit::cadgen {
 // median face's area or less is not measured (+inf);
 // gapMm[f]: along the outward normal to the first surface it meets (a slit or gap in the part).
 // +inf where the ray meets nothing.
-// patchWallMm[f]: f's wall confirmed by a neighbour: wallMm[f], or the thinnest wall among the
+// confirmedWallMm[f]: f's wall confirmed by a neighbour: wallMm[f], or the thinnest wall among the
 // faces sharing a vertex with f when all of them measure thicker (+inf when f is not
 // measured). The gate's wall: a lone face at a crease, whose ray follows an ill-defined
 // normal, is not a thin wall; a thin wall, or a notch along a line, is thin at a neighbour too.
 struct ThicknessSamples {
   std::vector<double> wallMm = {};
   std::vector<double> gapMm = {};
-  std::vector<double> patchWallMm = {};
+  std::vector<double> confirmedWallMm = {};
 };
 ThicknessSamples measureThickness(const Mesh& mesh);
 
-// patchWallMm from per-face walls (see ThicknessSamples): wallMm[f], or the thinnest wall of
+// confirmedWallMm from per-face walls (see ThicknessSamples): wallMm[f], or the thinnest wall of
 // the faces sharing a vertex with f when every one of them is thicker. All +inf when wallMm
 // does not have one value per face.
 std::vector<double> wallsConfirmedByNeighbours(const Mesh& mesh, const std::vector<double>& wallMm);
