@@ -171,13 +171,13 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
     const Vec along = (axisDir - axisDir.dot(normal) * normal).normalized();
     const Vec centre = *p;
     const double halfLength = 0.5 * length, reach = 20.0;
-    part.cuts.push_back([=](const Vec& x) {
+    part.cuts.push_back({[=](const Vec& x) {
       const Vec v = x - centre;
       double inside =
           std::max(std::abs(v.dot(along)) - halfLength, std::abs(v.dot(normal)) - reach);
       for (const auto& [w, m] : walls) inside = std::max(inside, -(x - w).dot(m));
       return inside;
-    });
+    }});
   }
 }
 
@@ -385,8 +385,8 @@ Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
     // voxel, subject_a).
     const Vec normal = skinNormal(c.skin, *p, -A);
     const Vec across = (L - L.dot(normal) * normal).normalized();
-    part.cuts.push_back(boxCut(*p, across, normal.cross(across), normal,
-                               Vec(0.5 * d.slotWidthMm, 0.5 * d.slotLengthMm, 25.0)));
+    part.cuts.push_back({boxCut(*p, across, normal.cross(across), normal,
+                                Vec(0.5 * d.slotWidthMm, 0.5 * d.slotLengthMm, 25.0))});
   }
   part.boundsMm = boxAround({b0 + hx * L + hy * S, b0 - hx * L - hy * S, b0 + hx * L - hy * S,
                              b0 - hx * L + hy * S, b0 + (j1.proximalTo + 3.0) * j1.station.outward},

@@ -179,14 +179,17 @@ void addProximalBoss(PartModel& part, const JointStack& j, const CadgenOptions& 
   const double top = j.proximalTo + 1.0;
   if (j.pin) {
     const double d = j.pinDiameterMm - o.bores.pinPressFitMm;
-    part.cuts.push_back(cylinderAlong(j.station, 0.5 * d, j.throughFrom, top));
+    part.cuts.push_back({cylinderAlong(j.station, 0.5 * d, j.throughFrom, top)});
     part.bores.push_back({j.joint, "pin", "", d, j.proximalTo - j.throughFrom, axisOf(j.station)});
     return;
   }
   const double seat = seatDiameterMm(j.bearing, o.bores);
   const double shaft = clearanceHoleDiameterMm(j.bearing, o.bores);
-  part.cuts.push_back(cylinderAlong(j.station, 0.5 * seat, j.proximalTo - j.bearing.widthMm, top));
-  part.cuts.push_back(cylinderAlong(j.station, 0.5 * shaft, j.throughFrom, top));
+  // The seat's mouth is in the boss's top face, normal to the axis: no knife edge to round off,
+  // and the part's border round (w/2) would take 1.8 mm of a 5 mm bearing's land.
+  part.cuts.push_back({cylinderAlong(j.station, 0.5 * seat, j.proximalTo - j.bearing.widthMm, top),
+                       o.bores.seatLeadInMm});
+  part.cuts.push_back({cylinderAlong(j.station, 0.5 * shaft, j.throughFrom, top)});
   part.bores.push_back({j.joint, "bearing_seat", std::string(j.bearing.name), seat,
                         j.bearing.widthMm, axisOf(j.station)});
   part.bores.push_back({j.joint, "shaft_clearance", std::string(j.bearing.name), shaft,
@@ -198,7 +201,10 @@ void addDistalBoss(PartModel& part, const JointStack& j, const CadgenOptions& o)
   part.solids.push_back(cylinderAlong(j.station, j.bossRadiusMm, j.distalFrom, j.distalTo));
   const double d =
       j.pin ? j.pinDiameterMm + o.bores.clearanceMm : pinHoleDiameterMm(j.bearing, o.bores);
-  part.cuts.push_back(cylinderAlong(j.station, 0.5 * d, j.distalFrom - 1.0, j.distalTo + 1.0));
+  // Both ends of the hole are the boss's faces, normal to the axis, so it takes the seat's
+  // small lead-in too: the part's border round would shorten the pin's grip by 3.6 mm.
+  part.cuts.push_back({cylinderAlong(j.station, 0.5 * d, j.distalFrom - 1.0, j.distalTo + 1.0),
+                       o.bores.seatLeadInMm});
   part.bores.push_back({j.joint, j.pin ? "shaft_clearance" : "pin", std::string(j.bearing.name), d,
                         j.distalTo - j.distalFrom, axisOf(j.station)});
 }

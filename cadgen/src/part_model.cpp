@@ -52,7 +52,7 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
                         const std::vector<LayerFunction>& layers,
                         const std::vector<DistanceFunction>& solids,
                         const std::vector<std::function<double(const Vec&, double)>>& skinSolids,
-                        const std::vector<DistanceFunction>& cuts, double w, double r) {
+                        const std::vector<Cut>& cuts, double w, double r) {
   PartTerms t;
   double d = 0.0;
   t.layer = layerValue(p, field, layers, w, r, d, t.innerMm);
@@ -60,7 +60,7 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
   for (const DistanceFunction& s : solids) t.solidValues.push_back(s(p));
   for (const auto& s : skinSolids) t.solidValues.push_back(s(p, d));
   t.cutValues.reserve(cuts.size());
-  for (const DistanceFunction& c : cuts) t.cutValues.push_back(c(p));
+  for (const Cut& c : cuts) t.cutValues.push_back(c.distance(p));
   return t;
 }
 
@@ -68,38 +68,36 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
 // onto that surface exactly: the mesher places it within a fraction of a voxel, which tilts a
 // 5 mm bearing seat by tenths of a degree (up to 0.77° at 1 mm on the synthetic subject,
 // against the 0.2° a precision fit needs). A vertex qualifies when one cut is within half a
-// voxel of it, every other cut is at least the cuts' rounding r away, and the uncut part lies
-// at least r deep, so the part's value there is exactly that cut's (subtractRound is exact
-// there); a cut is an exact signed distance (cylinders, boxes), so one step along its gradient
-// lands on it. The rounded mouth of a bore is left as meshed.
+// voxel of it, every other cut is at least the larger of the two cuts' roundings away, and the
+// uncut part lies at least the cut's rounding deep, so the part's value there is exactly that
+// cut's (subtractRound is exact there); a cut is an exact signed distance (cylinders, boxes),
+// so one step along its gradient lands on it. The rounded mouth of a bore is left as meshed.
 void snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
-                const std::vector<DistanceFunction>& cuts, double r, double voxelMm) {
+                const std::vector<Cut>& cuts, const std::vector<double>& rounding, double voxelMm) {
   if (cuts.empty()) return;
   const Eigen::Index nv = mesh.vertexCount();
   std::vector<Vec> target(static_cast<std::size_t>(nv));  // where each vertex would snap to
   std::vector<char> moves(static_cast<std::size_t>(nv), 0);
   tbb::parallel_for(Eigen::Index(0), nv, [&](Eigen::Index v) {
     const Vec p = mesh.vertices.row(v).transpose();
-    int nearest = -1;
-    double nearestValue = std::numeric_limits<double>::infinity(), others = nearestValue;
+    std::vector<double> values(cuts.size());
+    std::size_t nearest = 0;
     for (std::size_t k = 0; k < cuts.size(); ++k) {
-      const double c = cuts[k](p);
-      if (std::abs(c) < std::abs(nearestValue)) {
-        others = std::min(others, std::abs(nearestValue));
-        nearestValue = c, nearest = static_cast<int>(k);
-      } else {
-        others = std::min(others, std::abs(c));
-      }
+      values[k] = cuts[k].distance(p);
+      if (std::abs(values[k]) < std::abs(values[nearest])) nearest = k;
     }
-    if (nearest < 0 || std::abs(nearestValue) > 0.5 * voxelMm || others < r) return;
-    const DistanceFunction& cut = cuts[static_cast<std::size_t>(nearest)];
+    const double nearestValue = values[nearest], rn = rounding[nearest];
+    if (std::abs(nearestValue) > 0.5 * voxelMm) return;
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      if (k != nearest && std::abs(values[k]) < std::max(rn, rounding[k])) return;
+    const DistanceFunction& cut = cuts[nearest].distance;
     constexpr double h = 1e-4;
     Vec gradient;
     for (int k = 0; k < 3; ++k)
       gradient[k] = (cut(p + h * Vec::Unit(k)) - cut(p - h * Vec::Unit(k))) / (2.0 * h);
     if (!(gradient.norm() > 0.5)) return;  // an edge or corner of the cut: leave it
     const Vec q = p - nearestValue * gradient.normalized();
-    if (std::abs(cut(q)) > 1e-6 || uncut(q) > -r) return;
+    if (std::abs(cut(q)) > 1e-6 || uncut(q) > -rn) return;
     target[static_cast<std::size_t>(v)] = q;
     moves[static_cast<std::size_t>(v)] = 1;
   });
@@ -156,6 +154,8 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
   const auto solids = model.solids;
   const auto skinSolids = model.skinSolids;
   const auto cuts = model.cuts;
+  std::vector<double> rounding;  // of each cut's edges
+  for (const Cut& c : cuts) rounding.push_back(c.roundingMm >= 0.0 ? c.roundingMm : r);
   const double fillet = model.filletMm;
   // A part's box is an estimate by its builder; the mesher closes the solid at the box, so a
   // solid that reaches the box would come out clipped, with flat faces and thin walls. A mesh
@@ -180,9 +180,10 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
                                     double f = uncut(p);
                                     // Cut edges are rounded like the rims: a hole or slot that
                                     // leaves a surface obliquely would otherwise leave a knife edge
-                                    // (a wall thinner than w) on one side.
-                                    for (const DistanceFunction& c : cuts)
-                                      f = subtractRound(f, c(p), r);
+                                    // (a wall thinner than w) on one side. A bearing seat's mouth
+                                    // gets its own small lead-in.
+                                    for (std::size_t k = 0; k < cuts.size(); ++k)
+                                      f = subtractRound(f, cuts[k].distance(p), rounding[k]);
                                     return f;
                                   },
                               .boundsMm = bounds,
@@ -203,7 +204,7 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
 
   GeneratedPart part;
   part.mesh = std::move(*mesh);
-  snapToCuts(part.mesh, uncut, cuts, r, voxelMm);
+  snapToCuts(part.mesh, uncut, cuts, rounding, voxelMm);
   PartRecord& rec = part.record;
   rec.name = model.name;
   rec.role = model.role;

@@ -26,6 +26,13 @@ struct LayerSample {
 };
 using LayerFunction = std::function<LayerSample(const Vec& footprintMm, const Vec& pointMm)>;
 
+// A cut (bore, slot) and the rounding of the edges it leaves: the part's border radius, or a
+// small lead-in where a precision fit needs its full length (a bearing seat's land).
+struct Cut {
+  DistanceFunction distance;
+  double roundingMm = -1.0;  // < 0: the part's border radius
+};
+
 struct PartModel {
   std::string name = {};
   std::string role = {};
@@ -34,7 +41,7 @@ struct PartModel {
   // Solids that also depend on the point's skin distance (bosses whose underside follows the
   // layer's inner surface), united with the same fillet.
   std::vector<std::function<double(const Vec& pointMm, double skinDistanceMm)>> skinSolids = {};
-  std::vector<DistanceFunction> cuts = {};  // subtracted last
+  std::vector<Cut> cuts = {};  // subtracted last
   std::vector<BoreRecord> bores = {};
   std::vector<std::string> notes = {};
   Eigen::AlignedBox3d boundsMm = {};

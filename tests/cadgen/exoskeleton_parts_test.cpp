@@ -120,10 +120,9 @@ TEST_F(ExoskeletonParts, DISABLED_EveryPartPassesTheGateAndTheFitCheck) {
   EXPECT_TRUE(set_->manifest.failures.empty()) << set_->manifest.failures.front();
 }
 
-// KNOWN GAP (docs/cadgen.md): at the test's 1 mm voxel three precision bores are off their axes
-// by up to 0.12 mm and 0.24–0.51° (the issue asks 0.1 mm and 0.2°), from the unsnapped
-// vertices where a bore's wall starts to round into its mouth.
-TEST_F(ExoskeletonParts, DISABLED_BoresAreCoaxialWithTheirJointAxes) {
+// Every bore on its joint's axis: bearing seats and pin holes within 0.1 mm and 0.2° (issue 7),
+// with a cylindrical land over most of their length.
+TEST_F(ExoskeletonParts, BoresAreCoaxialWithTheirJointAxes) {
   ASSERT_NE(set_, nullptr);
   const cadgen::PartLayout& l = subject_->layout;
   const std::map<std::string, Axis> axes{
@@ -139,15 +138,32 @@ TEST_F(ExoskeletonParts, DISABLED_BoresAreCoaxialWithTheirJointAxes) {
       // precision fits (0.1 mm, 0.2°); a shaft clearance hole is a free fit, a few mm long
       // between the seat's floor and the skin side, checked for position.
       // The bore's wall is the run of mesh vertices at its radius that spans its depth along the
-      // axis; other surfaces that cross that radius (a boss's oblique underside, the rounding
-      // of the mouth) lie outside that run.
+      // axis; other surfaces that cross that radius (a boss's oblique underside) lie outside
+      // that run. A precision bore's wall is where the bearing or pin bears: vertices whose
+      // normal is radial within 10°. The rounded lead-in of its mouth and the corner at its
+      // floor turn away from radial (on the synthetic subject the vertices inside a land are
+      // radial to 0.1°, those at its ends 2–20°), and their vertices are placed by the mesher
+      // to a tenth of a millimetre, not snapped onto the cut: three of them in a seat's 274
+      // tilt a least-squares axis by 0.13°.
+      const bool precision = b.kind != "shaft_clearance";
+      const double tilt = precision ? 10.0 : 90.0;
       const double z0 = test::densestAxialWindow(p.mesh, b.axis.pointMm, b.axis.direction,
-                                                 0.5 * b.diameterMm, 0.25, b.depthMm);
-      const test::CylinderFit fit = test::fitBore(p.mesh, b.axis.pointMm, b.axis.direction,
-                                                  0.5 * b.diameterMm, z0, z0 + b.depthMm, 0.25);
+                                                 0.5 * b.diameterMm, 0.25, b.depthMm, tilt);
+      const test::CylinderFit fit =
+          test::fitBore(p.mesh, b.axis.pointMm, b.axis.direction, 0.5 * b.diameterMm, z0,
+                        z0 + b.depthMm, 0.25, tilt);
       const std::string what = p.record.name + " " + b.joint + " " + b.kind;
       ASSERT_GT(fit.samples, 20) << what;
-      const bool precision = b.kind != "shaft_clearance";
+      // The land, where the mesh is within 0.1 mm of the bore's radius all round, holds the
+      // bearing's outer ring or the pin over most of its length. With the part's 1.8 mm border
+      // round at the mouth it was 2.5–2.8 mm of a 5 mm seat; with the 0.5 mm lead-in 3.1–3.8
+      // mm, and the pin holes 4.2–5.7 mm of 4.6–7.0 mm (the rest is a voxel at each end).
+      if (precision) {
+        EXPECT_GE(test::landLengthMm(p.mesh, b.axis.pointMm, b.axis.direction, 0.5 * b.diameterMm,
+                                     z0 - 1.0, z0 + b.depthMm + 1.0, 0.1),
+                  0.6 * b.depthMm)
+            << what;
+      }
       EXPECT_LT(test::axisOffsetMm(fit, b.axis.pointMm, b.axis.direction), precision ? 0.1 : 0.4)
           << what;
       if (precision) {
@@ -158,7 +174,6 @@ TEST_F(ExoskeletonParts, DISABLED_BoresAreCoaxialWithTheirJointAxes) {
     }
   EXPECT_GE(checked, 12);  // J1, J2, J4, J5: seat and shaft hole below, pin hole above
 }
-
 
 // --only: the named parts alone, each the same solid as in the whole set; a name that is not a
 // part is refused with the list of parts.

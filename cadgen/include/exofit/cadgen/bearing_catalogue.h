@@ -32,6 +32,10 @@ struct BoreAllowances {
   double pressFitMm = 0.1;      // housing bore = outer diameter − this (interference on diameter)
   double pinPressFitMm = 0.05;  // pin hole = pin diameter − this
   double clearanceMm = 0.4;     // shaft clearance hole = bore + this (for the inner ring's pin)
+  // Rounding of the mouths of a bearing seat and of a distal boss's pin hole, a lead-in for
+  // pressing the bearing or pin home: small, so the cylindrical land holds it over nearly its
+  // whole length.
+  double seatLeadInMm = 0.5;
 };
 
 // Diameter of the housing bore that holds `bearing`'s outer ring, mm.
