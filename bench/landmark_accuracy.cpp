@@ -8,7 +8,8 @@
 //                            [--mannequins N [--resolution MM] [--first I]]
 //                            [--transforms N] [--noise SIGMA_MM,...]
 //                            [--sweep-noise SIGMA_MM,... [--sweep-bodies K]] [--seed N]
-//                            [--simulate] [--spacing MM] [--threads N] [--verbose]
+//                            [--simulate] [--spacing MM] [--arm-ring-step MM] [--threads N]
+//                            [--verbose]
 //                            [--records FILE.jsonl] [--summarize FILE.jsonl]...
 //                            [--readings vertical,midpoint] [--rules spec,candidate,GH/ELBOW/WRIST]
 //                            [--gh deltoid_midpoint|humerus_axis] [--elbow fold_line|axes_crossing]
@@ -267,6 +268,7 @@ struct StudyOptions {
   unsigned seed = 1;
   bool simulate = false;
   double spacing = 2.0;
+  double armRingStepMm = 0.0;  // the scan simulator's rings of views round the forearm (0: none)
   fs::path debugDir;
   fs::path saveDir;  // --save-scans: every simulated scan (mm) and its truth, to rerun one by hand
 };
@@ -364,6 +366,7 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
         mannequin::ScanSimulatorOptions sim;
         sim.noiseMm = sigma;
         sim.spacingMm = so.spacing;
+        sim.armRingStepMm = so.armRingStepMm;
         sim.seed = so.seed * 1000u + static_cast<unsigned>(scanIndex);
         if (cropped) sim.crop = {mannequin::CropRegion::Head};
         const auto simulated = mannequin::simulateScan(body.mesh, body.truth, sim);
@@ -656,6 +659,8 @@ int main(int argc, char** argv) {
       verbose = true;
     } else if (k == "--spacing" && i + 1 < argc) {
       so.spacing = std::atof(argv[++i]);
+    } else if (k == "--arm-ring-step" && i + 1 < argc) {
+      so.armRingStepMm = std::atof(argv[++i]);
     } else if (k == "--readings" && i + 1 < argc) {
       readings.clear();
       for (const std::string& s : splitCommas(argv[++i])) {

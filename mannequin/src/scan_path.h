@@ -36,4 +36,17 @@ long long plannedViewCount(const BodyExtent& extent, const ScanSimulatorOptions&
 std::vector<CameraPose> planScanPath(const BodyExtent& extent, const Rigid3& bodyFromMesh,
                                      const RayCaster& caster, const ScanSimulatorOptions& options);
 
+// The rings of views round the scanned forearm (options.armRingStepMm > 0): round the segment
+// elbow → wrist (+ options.armHandReachMm), aimed square at it, each at options.standoffMm
+// from the first surface a ray from 250 mm off the segment meets on the way in. A view is left
+// out where that surface is not the arm's (more than 100 mm off the axis) or where something
+// stands between the camera and it (the torso, beside the elbow). Empty when armRingStepMm is 0.
+// (Rings round the upper arm too were tried: they look into the armpit, whose fused surface
+// then webs the arm to the trunk, and the GH centre's p95 error grew from 22 to 38 mm.)
+std::vector<CameraPose> planArmPath(const JointCentres& jointsMm, const RayCaster& caster,
+                                    const ScanSimulatorOptions& options);
+
+// How many views planArmPath gives at most.
+long long plannedArmViewCount(const JointCentres& jointsMm, const ScanSimulatorOptions& options);
+
 }  // namespace exofit::mannequin::detail

@@ -54,6 +54,12 @@ Status checkOptions(const ScanSimulatorOptions& o) {
   if (!inRange(o.azimuthStepDeg, 1.0, 120.0))
     return bad("azimuth step", o.azimuthStepDeg, "1–120°");
   if (!inRange(o.helixRiseMm, 1.0, 5000.0)) return bad("helix rise", o.helixRiseMm, "1–5000 mm");
+  if (o.armRingStepMm != 0.0 && !inRange(o.armRingStepMm, 10.0, 1000.0))
+    return bad("arm ring step", o.armRingStepMm, "0 (no arm pass) or 10–1000 mm");
+  if (!inRange(o.armAzimuthStepDeg, 5.0, 120.0))
+    return bad("arm azimuth step", o.armAzimuthStepDeg, "5–120°");
+  if (!inRange(o.armHandReachMm, 0.0, 500.0))
+    return bad("arm pass reach past the wrist", o.armHandReachMm, "0–500 mm");
   if (o.sweepPitchesDeg.empty())
     return fail(ErrorCode::InvalidArgument,
                 "scan simulator: the path needs at least one sweep pitch");
@@ -222,6 +228,7 @@ SubjectTruth scanTruth(const SubjectTruth& truth, const Rigid3& scanFromInput,
   out.parameters["scan_noise_correlation_mm"] = o.noiseCorrelationMm;
   out.parameters["scan_standoff_mm"] = o.standoffMm;
   out.parameters["scan_max_incidence_deg"] = o.maxIncidenceDeg;
+  out.parameters["scan_arm_ring_step_mm"] = o.armRingStepMm;
   return out;
 }
 
@@ -251,12 +258,15 @@ Result<SimulatedScan> simulateScan(const Mesh& bodyMm, const SubjectTruth& truth
   progress("building ray tree", 0.0);
   const RayCaster caster(bodyMm);
   const detail::BodyExtent extent = detail::measureBodyExtent(bodyMm, truth.bodyFromMesh);
-  if (const long long views = detail::plannedViewCount(extent, o); views > kMaxViews)
+  if (const long long views =
+          detail::plannedViewCount(extent, o) + detail::plannedArmViewCount(truth.joints, o);
+      views > kMaxViews)
     return fail(ErrorCode::InvalidArgument,
                 fmt::format("scan simulator: the path would have {} views (at most {}); raise the "
                             "azimuth step or the helix rise",
                             views, kMaxViews));
-  const std::vector<CameraPose> path = detail::planScanPath(extent, truth.bodyFromMesh, caster, o);
+  std::vector<CameraPose> path = detail::planScanPath(extent, truth.bodyFromMesh, caster, o);
+  for (const CameraPose& pose : detail::planArmPath(truth.joints, caster, o)) path.push_back(pose);
   report.views = static_cast<int>(path.size());
   report.inputAreaMm2 = surfaceArea(bodyMm);
 

@@ -30,6 +30,7 @@ struct SimulateScanOptions {
   double noiseCorrelationMm = 10.0;
   double standoffMm = 600.0;
   double maxIncidenceDeg = 70.0;
+  double armRingStepMm = 0.0;
   std::uint64_t seed = 1;
   CommonOptions common;
 };
@@ -70,6 +71,7 @@ Result<mannequin::ScanSimulatorOptions> simulatorOptions(const SimulateScanOptio
   s.noiseCorrelationMm = o.noiseCorrelationMm;
   s.standoffMm = o.standoffMm;
   s.maxIncidenceDeg = o.maxIncidenceDeg;
+  s.armRingStepMm = o.armRingStepMm;
   s.seed = o.seed;
   s.frame = o.noTransform ? mannequin::ScanFrame::Input : mannequin::ScanFrame::RandomRigid;
   s.outputUnit = o.units == "m" ? LengthUnit::Metre : LengthUnit::Millimetre;
@@ -160,7 +162,8 @@ void addSimulateScanCommand(CLI::App& app, CommandRunner& runner) {
   cmd->footer(
       "What it does: a scanner travels a helical path around the standing subject (three sweeps:\n"
       "level, looking down 40°, looking up 35°; 0.6 m working distance, 30°×21° field of view,\n"
-      "0.4–1 m depth range). Surface hidden from every view (armpit, between a hanging arm and\n"
+      "0.4–1 m depth range), and with --arm-ring-step rings of views round the scanned forearm.\n"
+      "Surface hidden from every view (armpit, between a hanging arm and\n"
       "the torso) or met at more than --max-incidence stays a hole. Each sample's depth gets a\n"
       "Gaussian error of σ = --noise along its ray, correlated over --noise-correlation mm of the\n"
       "body; the range images are fused into a truncated signed distance field (voxel = "
@@ -194,6 +197,11 @@ void addSimulateScanCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--max-incidence", o->maxIncidenceDeg,
                   "Rays meeting the surface more obliquely than this return nothing, degrees")
       ->default_val(70.0);
+  cmd->add_option("--arm-ring-step", o->armRingStepMm,
+                  "After the sweeps, circle the scanned forearm with a ring of 12 views every this "
+                  "many mm from the elbow to 60 mm past the wrist (100 is a good value); 0: the "
+                  "sweeps alone, which see much of a forearm held forward only from too near")
+      ->default_val(0.0);
   cmd->add_option("--crop", o->crop,
                   "Trim the reconstruction: head (above SC + 60 mm), below-chest (torso below "
                   "SC − 200 mm, the scanned arm kept); comma-separated")

@@ -102,6 +102,11 @@ TEST(ScanSimulator, BadOptionsAndBodiesGetNamedErrors) {
   o = {};
   o.sweepPitchesDeg.clear();
   EXPECT_EQ(simulateScan(sphere, truth, o).error().code, ErrorCode::InvalidArgument);
+  o = {};
+  o.armRingStepMm = 2.0;  // 0 (no rings) or 10–1000 mm
+  r = simulateScan(sphere, truth, o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("arm ring step"), std::string::npos) << r.error().message;
   EXPECT_EQ(simulateScan(Mesh{}, truth, {}).error().code, ErrorCode::TooFewElements);
   // A body given in metres is 0.2 mm wide: the scanner sees nothing and says why.
   Mesh tiny = sphere;

@@ -363,5 +363,61 @@ TEST(ScanSimulator, CropsRemoveTheHeadAndTheTorsoBelowTheChestButKeepTheArm) {
     }
 }
 
+// The share of `body`'s vertices on the distal half of the forearm (elbow → wrist, within
+// 10 mm of its surface of radius `radius`) that have a scan vertex within 3 mm.
+double distalForearmCoverage(const Mesh& body, const Mesh& scan, const Eigen::Vector3d& elbow,
+                             const Eigen::Vector3d& wrist, double radius) {
+  const Eigen::Vector3d axis = (wrist - elbow).normalized();
+  const double length = (wrist - elbow).norm();
+  auto onDistalHalf = [&](const Eigen::Vector3d& p, double margin) {
+    const double t = (p - elbow).dot(axis);
+    const double rho = ((p - elbow) - t * axis).norm();
+    return t > 0.5 * length - margin && t < length + margin && std::abs(rho - radius) < 10.0;
+  };
+  std::vector<Eigen::Vector3d> near;
+  for (Eigen::Index i = 0; i < scan.vertexCount(); ++i)
+    if (onDistalHalf(scan.vertices.row(i).transpose(), 5.0))
+      near.push_back(scan.vertices.row(i).transpose());
+  int seen = 0, all = 0;
+  for (Eigen::Index i = 0; i < body.vertexCount(); ++i) {
+    const Eigen::Vector3d p = body.vertices.row(i).transpose();
+    if (!onDistalHalf(p, 0.0)) continue;
+    ++all;
+    seen += std::any_of(near.begin(), near.end(),
+                        [&](const Eigen::Vector3d& q) { return (q - p).norm() < 3.0; });
+  }
+  return all ? double(seen) / all : 0.0;
+}
+
+// A forearm held forward, as in the protocol's pose, is scanned all round its distal half by
+// the rings of views round it (--arm-ring-step); the sweeps round the body alone see it only
+// from in front, nearer than the scanner's minimum range, and from the side, outside the field
+// of view.
+TEST(ScanSimulator, TheArmPassSeesTheDistalForearmAllRound) {
+  const Eigen::Vector3d gh(170, 0, 120), elbow(180, -20, -130), wrist(180, -300, -130);
+  const Eigen::Vector3d hand(180, -400, -130);
+  const auto shape = test::unionOf(
+      {test::capsuleDistance({0, 0, -200}, {0, 0, 150}, 120), test::capsuleDistance(gh, elbow, 40),
+       test::capsuleDistance(elbow, wrist, 30), test::capsuleDistance(wrist, hand, 25)});
+  const Mesh body = test::meshSignedDistance(shape, {-130, -440, -330}, {230, 130, 280}, 3.0);
+  SubjectTruth truth = uprightTruth({30, -60, 140}, gh);
+  truth.joints.elbowMm = elbow;
+  truth.joints.wristMm = wrist;
+  ScanSimulatorOptions o = quickOptions();
+  o.noiseMm = 0.5;
+  o.armRingStepMm = 100.0;
+  const auto withRings = simulateScan(body, truth, o);
+  ASSERT_TRUE(withRings) << withRings.error().message;
+  o.armRingStepMm = 0.0;
+  const auto sweepsOnly = simulateScan(body, truth, o);
+  ASSERT_TRUE(sweepsOnly) << sweepsOnly.error().message;
+  EXPECT_GT(withRings->report.views, sweepsOnly->report.views);
+  const double full = distalForearmCoverage(body, withRings->mesh, elbow, wrist, 30.0);
+  const double sweeps = distalForearmCoverage(body, sweepsOnly->mesh, elbow, wrist, 30.0);
+  // Measured: 100 % with the rings (255 views), 86.7 % with the sweeps alone (147 views).
+  EXPECT_GE(full, 0.98);
+  EXPECT_LT(sweeps, 0.92) << "the sweeps alone should miss part of a forearm held forward";
+}
+
 }  // namespace
 }  // namespace exofit::mannequin

@@ -60,7 +60,6 @@ std::map<std::string, std::string> stageOutcomes(const json& doc) {
 TEST(DesignCli, EverySampleEndToEnd) {
   const auto scans = samples();
   ASSERT_EQ(scans.size(), 3u) << "samples/subject_{a,b,c}.ply are committed";
-  int landmarkFailures = 0;
   for (const fs::path& scan : scans) {
     SCOPED_TRACE(scan.filename().string());
     const bool parts = scan == scans.front();
@@ -69,17 +68,6 @@ TEST(DesignCli, EverySampleEndToEnd) {
     std::vector<std::string> args{scan.string(), "--out", (dir / "out").string()};
     if (!parts) args.push_back(kSkipParts);
     const json doc = runDesign(args, &r);
-    if (!parts && r.exitCode == 3 && doc.contains("error") &&
-        doc["error"]["code"] == "landmark_not_found") {
-      // Known gap of issue 4 (docs/accuracy.md): on subject_c (cropped, 39° abduction) the
-      // arm search finds no arm in the scan posture. The run must then stop at the landmark
-      // stage with the landmark named, keep its log and explain itself in the report.
-      EXPECT_EQ(stageOutcomes(doc).at("landmarks"), "failed");
-      EXPECT_TRUE(fs::is_regular_file(dir / "out" / "report.html"));
-      EXPECT_TRUE(fs::is_regular_file(dir / "out" / "log.txt"));
-      ++landmarkFailures;
-      continue;
-    }
     ASSERT_TRUE(designedThrough(doc, r.exitCode)) << r.err << r.out;
     for (const char* file : {"landmarks.json", "params.json", "workspace/fit.json",
                              "workspace/fit.svg", "report.html", "log.txt"})
@@ -105,18 +93,6 @@ TEST(DesignCli, EverySampleEndToEnd) {
     }
     for (const auto& [stage, outcome] : stageOutcomes(doc))
       EXPECT_EQ(outcome, stage == "parts" && r.exitCode == 4 ? "failed" : "computed") << stage;
-  }
-  EXPECT_LE(landmarkFailures, 1) << "at most the known subject_c failure";
-}
-
-// The aim of issue 4 on the committed samples: landmarks found on every one. Disabled while the
-// arm search misses subject_c's arm (docs/accuracy.md).
-TEST(DesignCli, DISABLED_LandmarksAreFoundOnEverySample) {
-  for (const fs::path& scan : samples()) {
-    test::TempDir dir("exofit_design_landmarks");
-    test::CliResult r;
-    runDesign({scan.string(), "--out", (dir / "out").string(), kSkipParts}, &r);
-    EXPECT_EQ(r.exitCode, 0) << scan << r.err;
   }
 }
 

@@ -53,6 +53,16 @@ struct ScanSimulatorOptions {
   double helixRiseMm = 150.0;        // height the path gains per turn, per sweep
   std::vector<double> sweepPitchesDeg = {0.0, -40.0, 35.0};  // one helical sweep per pitch;
                                                              // negative looks down
+  // After the sweeps round the body, the operator may circle the scanned forearm: rings of
+  // views round elbow → wrist and on over the hand (armHandReachMm), one ring every
+  // armRingStepMm along it, a view every armAzimuthStepDeg round it, each aimed square at the
+  // forearm's axis at the standoff from its surface. Without them a forearm held forward is
+  // seen only from in front, nearer than the scanner's minimum range, and from the sides,
+  // outside the field of view (the distal half came out with a third to two thirds of its
+  // surface). 0 (the default, docs/scan_simulator.md says why) leaves the forearm to the sweeps.
+  double armRingStepMm = 0.0;
+  double armAzimuthStepDeg = 30.0;
+  double armHandReachMm = 60.0;     // how far past the wrist the rings go
   double pathExtraBelowMm = 0.0;    // the path reaches this far below the body's lowest point
                                     // (0: surfaces facing the floor stay unseen, as when standing)
   double pathExtraAboveMm = 100.0;  // and this far above its highest point
