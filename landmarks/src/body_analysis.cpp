@@ -723,6 +723,38 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
   };
   if (options.givenFrame) return withSample(analyseAlong(scan, options, s, index, centroid, {}));
 
+  // Step 1 again, on the trunk alone: the whole scan's normals hold the arm's too, and a forearm
+  // scanned all round (with the hand) tilts their least-variance direction in the coronal plane
+  // (9.8° on a simulated male_p50 whose forearm was scanned whole, against 1.8° when its distal
+  // half was missing), which moves the coronal construction and the GH centre by centimetres.
+  // The trunk's samples of the first analysis give the vertical once more, and the analysis is
+  // repeated along it; the refined one is kept when it finds the arm in the posture as well.
+  constexpr double kTrunkTubeRatio = 0.7;  // the trunk alone must look like a tube
+  // Only a clear disagreement is corrected: re-analysing after small turns (0.5–3°) cost the GH
+  // centre 1.7 mm at the median on 23 virtual subjects scanned without the forearm whole.
+  constexpr double kMinTurnDeg = 3.0;
+  const auto refinedOnTrunk = [&](Result<BodyAnalysis> r) -> Result<BodyAnalysis> {
+    if (!r) return r;
+    Eigen::Matrix3d mt = Eigen::Matrix3d::Zero();
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (r->part[static_cast<std::size_t>(i)] != Part::Trunk) continue;
+      const Eigen::Vector3d n = s.normals.row(i);
+      mt += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> trunkEig(mt);
+    const double trunkRatio =
+        trunkEig.eigenvalues()(0) / std::max(trunkEig.eigenvalues()(1), 1e-12);
+    const Eigen::Vector3d v = trunkEig.eigenvectors().col(0);
+    const double turn = std::acos(std::min(1.0, std::abs(v.dot(r->up)))) * 180.0 / std::numbers::pi;
+    if (trunkRatio > kTrunkTubeRatio || turn < kMinTurnDeg || turn > 20.0) return r;
+    Result<BodyAnalysis> again = analyseAlong(scan, options, s, index, centroid, v);
+    if (!again || again->postureScore < std::min(0.5, r->postureScore)) return r;
+    again->notes.push_back(fmt::format(
+        "vertical refined on the trunk's surface alone: turned {:.1f}° from the whole scan's",
+        turn));
+    return again;
+  };
+
   // Step 1: the vertical is the direction of least normal variance of an upright trunk. A torso
   // cropped short (no head, no belly) is not much longer than it is wide, and the posed arm's
   // normals add to the count, so that direction can be another body axis: the other two
@@ -749,9 +781,9 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
   // then pass). Only a scan whose normals do not give the vertical clearly (a torso cropped
   // short: 0.70 on samples/subject_c) is tried under other verticals.
   constexpr double kTubeRatio = 0.55;
-  if (ratio < kTubeRatio) return withSample(std::move(first));
+  if (ratio < kTubeRatio) return withSample(refinedOnTrunk(std::move(first)));
   if (first && first->postureScore >= 0.5 && first->confidence >= 0.3)
-    return withSample(std::move(first));
+    return withSample(refinedOnTrunk(std::move(first)));
   std::optional<Result<BodyAnalysis>> best;
   if (first) best = std::move(first);
   for (int k = 1; k < 3; ++k) {
@@ -782,7 +814,7 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
         "vertical: the direction of least normal variance of the whole scan gave no clear arm "
         "in the scan posture; of the other principal directions and the directions swept "
         "through the mid-sagittal plane, the one with the highest frame confidence was taken");
-    return withSample(std::move(*best));
+    return withSample(refinedOnTrunk(std::move(*best)));
   }
   return first;  // every axis failed: the error of the most likely one
 }

@@ -13,7 +13,8 @@ target_include_directories(exofit_landmarks_tests PRIVATE ${PROJECT_SOURCE_DIR}/
 exofit_test(landmarks_slow
   SOURCES
     detect_landmarks_slow_test.cpp
+    frame_whole_forearm_test.cpp
     landmarks_cli_test.cpp
     ../support/test_meshes.cpp
-  DEPS exofit::landmarks exofit::io nlohmann_json::nlohmann_json
+  DEPS exofit::landmarks exofit::mannequin exofit::io nlohmann_json::nlohmann_json
   LABELS slow)
