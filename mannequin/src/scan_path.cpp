@@ -114,16 +114,17 @@ std::vector<CameraPose> planScanPath(const BodyExtent& extent, const Rigid3& bod
 
 namespace {
 
+// The segment the rings are laid along: elbow → wrist and on over the hand.
 struct ArmSegment {
   Eigen::Vector3d from, to;
 };
 
-std::vector<ArmSegment> armSegments(const JointCentres& j, const ScanSimulatorOptions& o) {
+ArmSegment forearmSegment(const JointCentres& j, const ScanSimulatorOptions& o) {
   const Eigen::Vector3d forearm = j.wristMm - j.elbowMm;
   const double length = forearm.norm();
   const Eigen::Vector3d hand =
       length > 1e-9 ? Eigen::Vector3d(j.wristMm + o.armHandReachMm * forearm / length) : j.wristMm;
-  return {{j.elbowMm, hand}};
+  return {j.elbowMm, hand};
 }
 
 int ringsOn(const ArmSegment& s, const ScanSimulatorOptions& o) {
@@ -137,48 +138,43 @@ int viewsPerRing(const ScanSimulatorOptions& o) {
 }  // namespace
 
 long long plannedArmViewCount(const JointCentres& jointsMm, const ScanSimulatorOptions& o) {
-  if (o.armRingStepMm <= 0.0) return 0;
-  long long n = 0;
-  for (const ArmSegment& s : armSegments(jointsMm, o))
-    if ((s.to - s.from).norm() > 1e-6) n += static_cast<long long>(ringsOn(s, o)) * viewsPerRing(o);
-  return n;
+  const ArmSegment s = forearmSegment(jointsMm, o);
+  if (o.armRingStepMm <= 0.0 || (s.to - s.from).norm() <= 1e-6) return 0;
+  return static_cast<long long>(ringsOn(s, o)) * viewsPerRing(o);
 }
 
 std::vector<CameraPose> planArmPath(const JointCentres& jointsMm, const RayCaster& caster,
                                     const ScanSimulatorOptions& o) {
   std::vector<CameraPose> path;
-  if (o.armRingStepMm <= 0.0) return path;
+  const ArmSegment s = forearmSegment(jointsMm, o);
+  const double length = (s.to - s.from).norm();
+  if (o.armRingStepMm <= 0.0 || length <= 1e-6) return path;
   const int perRing = viewsPerRing(o);
   constexpr double kApproachMm = 250.0;    // rays start this far off the limb's axis
   constexpr double kLimbRadiusMm = 100.0;  // no arm's surface lies farther from its axis
-  for (const ArmSegment& s : armSegments(jointsMm, o)) {
-    const double length = (s.to - s.from).norm();
-    if (length <= 1e-6) continue;
-    const Eigen::Vector3d along = (s.to - s.from) / length;
-    const Eigen::Vector3d u = along.unitOrthogonal(), w = along.cross(u);
-    const int rings = ringsOn(s, o);
-    for (int r = 0; r < rings; ++r) {
-      const Eigen::Vector3d station = s.from + (length * r / std::max(1, rings - 1)) * along;
-      // Successive rings turn by half a step, so their views interleave.
-      const double offset = (r % 2) * 0.5 * o.armAzimuthStepDeg * kDegree;
-      for (int k = 0; k < perRing; ++k) {
-        const double phi = offset + k * 2.0 * std::numbers::pi / perRing;
-        const Eigen::Vector3d radial = std::cos(phi) * u + std::sin(phi) * w;
-        const Eigen::Vector3d forward = -radial;
-        const std::optional<RayHit> hit = caster.firstHit(station + kApproachMm * radial, forward);
-        // A ring looks at the arm: a line of sight that meets another body part first (from
-        // 250 mm off the axis, the torso beside the upper arm) is no view of it.
-        if (!hit || kApproachMm - hit->distanceMm > kLimbRadiusMm) continue;
-        // The operator can stand there only if nothing lies between the scanner and the arm:
-        // from the medial side of the upper arm the line of sight runs through the torso, and
-        // no scanner fits between an arm and the trunk.
-        const Eigen::Vector3d centre = hit->pointMm - o.standoffMm * forward;
-        const std::optional<RayHit> seen = caster.firstHit(centre, forward);
-        if (!seen || (seen->pointMm - hit->pointMm).norm() > 1.0) continue;
-        // The image's long side (right) runs along the limb.
-        path.push_back(
-            CameraPose{.centreMm = centre, .axes = cameraAxes(forward, along.cross(forward))});
-      }
+  const Eigen::Vector3d along = (s.to - s.from) / length;
+  const Eigen::Vector3d u = along.unitOrthogonal(), w = along.cross(u);
+  const int rings = ringsOn(s, o);
+  for (int r = 0; r < rings; ++r) {
+    const Eigen::Vector3d station = s.from + (length * r / std::max(1, rings - 1)) * along;
+    // Successive rings turn by half a step, so their views interleave.
+    const double offset = (r % 2) * 0.5 * o.armAzimuthStepDeg * kDegree;
+    for (int k = 0; k < perRing; ++k) {
+      const double phi = offset + k * 2.0 * std::numbers::pi / perRing;
+      const Eigen::Vector3d radial = std::cos(phi) * u + std::sin(phi) * w;
+      const Eigen::Vector3d forward = -radial;
+      const std::optional<RayHit> hit = caster.firstHit(station + kApproachMm * radial, forward);
+      // A ring looks at the forearm: a line of sight that meets another body part first (from
+      // 250 mm off the axis, the torso beside the elbow) is no view of it.
+      if (!hit || kApproachMm - hit->distanceMm > kLimbRadiusMm) continue;
+      // The operator can stand there only if nothing lies between the scanner and the forearm
+      // (no scanner fits between an arm and the trunk).
+      const Eigen::Vector3d centre = hit->pointMm - o.standoffMm * forward;
+      const std::optional<RayHit> seen = caster.firstHit(centre, forward);
+      if (!seen || (seen->pointMm - hit->pointMm).norm() > 1.0) continue;
+      // The image's long side (right) runs along the limb.
+      path.push_back(
+          CameraPose{.centreMm = centre, .axes = cameraAxes(forward, along.cross(forward))});
     }
   }
   return path;

@@ -21,22 +21,6 @@ struct CylinderFit {
   double rmsMm = 0.0;
 };
 
-// Unit area-weighted vertex normals of a closed mesh (outward for a solid).
-inline std::vector<Eigen::Vector3d> areaWeightedNormals(const Mesh& mesh) {
-  std::vector<Eigen::Vector3d> n(static_cast<std::size_t>(mesh.vertexCount()),
-                                 Eigen::Vector3d::Zero());
-  for (Eigen::Index f = 0; f < mesh.faceCount(); ++f) {
-    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0)).transpose();
-    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1)).transpose();
-    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2)).transpose();
-    const Eigen::Vector3d area = (b - a).cross(c - a);  // twice the area, along the normal
-    for (int k = 0; k < 3; ++k) n[static_cast<std::size_t>(mesh.faces(f, k))] += area;
-  }
-  for (Eigen::Vector3d& v : n)
-    if (v.norm() > 0) v.normalize();
-  return n;
-}
-
 // Whether the surface at a vertex with unit normal `normal` faces the axis `axis` the way a
 // cylinder's wall does: its normal within `tiltDeg` of perpendicular to the axis. The rounded
 // mouth of a bore and the corner where its wall meets its floor turn away from that.
@@ -50,13 +34,13 @@ inline bool facesLikeAWall(const Eigen::Vector3d& normal, const Eigen::Vector3d&
 inline double densestAxialWindow(const Mesh& mesh, const Eigen::Vector3d& seed,
                                  const Eigen::Vector3d& axis, double radius, double band,
                                  double depth, double tiltDeg = 90.0) {
-  const std::vector<Eigen::Vector3d> normals = areaWeightedNormals(mesh);
+  const Vertices normals = vertexNormals(mesh);
   std::vector<double> zs;
   for (Eigen::Index i = 0; i < mesh.vertexCount(); ++i) {
     const Eigen::Vector3d v = Eigen::Vector3d(mesh.vertices.row(i)) - seed;
     const double z = v.dot(axis);
     if (std::abs((v - z * axis).norm() - radius) < band &&
-        facesLikeAWall(normals[static_cast<std::size_t>(i)], axis, tiltDeg))
+        facesLikeAWall(normals.row(i).transpose(), axis, tiltDeg))
       zs.push_back(z);
   }
   std::sort(zs.begin(), zs.end());
@@ -76,14 +60,14 @@ inline double densestAxialWindow(const Mesh& mesh, const Eigen::Vector3d& seed,
 inline CylinderFit fitBore(const Mesh& mesh, const Eigen::Vector3d& seed,
                            const Eigen::Vector3d& axis, double radius, double z0, double z1,
                            double band = 0.3, double tiltDeg = 90.0) {
-  const std::vector<Eigen::Vector3d> normals = areaWeightedNormals(mesh);
+  const Vertices normals = vertexNormals(mesh);
   std::vector<Eigen::Vector3d> pts;
   for (Eigen::Index i = 0; i < mesh.vertexCount(); ++i) {
     const Eigen::Vector3d v = Eigen::Vector3d(mesh.vertices.row(i)) - seed;
     const double z = v.dot(axis);
     const double rho = (v - z * axis).norm();
     if (z > z0 && z < z1 && std::abs(rho - radius) < band &&
-        facesLikeAWall(normals[static_cast<std::size_t>(i)], axis, tiltDeg))
+        facesLikeAWall(normals.row(i).transpose(), axis, tiltDeg))
       pts.push_back(v);
   }
   const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
