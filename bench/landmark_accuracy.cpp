@@ -6,6 +6,7 @@
 //
 //   exofit_landmark_accuracy [--makehuman DIR] [--pair SCAN TRUTH.json]...
 //                            [--mannequins N [--resolution MM] [--first I]]
+//                            [--makehuman-random N ASSETS_DIR [--first I]]
 //                            [--transforms N] [--noise SIGMA_MM,...]
 //                            [--sweep-noise SIGMA_MM,... [--sweep-bodies K]] [--seed N]
 //                            [--simulate] [--spacing MM] [--arm-ring-step MM] [--threads N]
@@ -23,6 +24,10 @@
 // subject i has preset i mod 6, the side alternating (balanced within every preset), a pose drawn
 // uniformly in the protocol range (abduction 30–40°, elbow 80–100°, internal rotation 0–20°) and
 // the mannequin's shape variation seeded with i + 1. Nothing is written to disk.
+// --makehuman-random N ASSETS_DIR builds N further MakeHuman bodies from the hm08 assets in memory
+// (what `exofit subject --seed` builds): body i is randomMakeHumanOptions(i + 1), i.e. a random
+// shape, age, race mix, arm proportions, side and scan pose (docs/makehuman.md lists the ranges),
+// with the rig's truth.
 // Scans: with --simulate each run is a scan made by the scan simulator (exofit simulate-scan's
 // library: ray casting, TSDF fusion, holes, correlated depth noise σ, a random rigid frame; the
 // head cropped on a fair coin per scan) and handed to the landmark stage in metres on another
@@ -63,6 +68,7 @@
 #include "exofit/landmarks/detect_landmarks.h"
 #include "exofit/landmarks/landmark_stage.h"
 #include "exofit/mannequin/anthropometry.h"
+#include "exofit/mannequin/makehuman_subject.h"
 #include "exofit/mannequin/mannequin.h"
 #include "exofit/mannequin/scan_simulator.h"
 
@@ -273,10 +279,13 @@ struct StudyOptions {
   fs::path saveDir;  // --save-scans: every simulated scan (mm) and its truth, to rerun one by hand
 };
 
-// Where a body comes from: loaded already, or virtual subject i built on demand.
+// Where a body comes from: loaded already, or virtual subject i or MakeHuman body i built on
+// demand.
 struct BodySource {
-  std::optional<Truth> loaded;
-  std::optional<mannequin::MannequinOptions> mannequin;
+  std::optional<Truth> loaded = {};
+  std::optional<mannequin::MannequinOptions> mannequin = {};
+  std::optional<mannequin::MakeHumanSubjectOptions> makehuman = {};
+  const mannequin::MakeHumanAssets* assets = nullptr;  // with `makehuman`
   int index = 0;  // sets the scan seeds and sweep membership: the subject number for mannequins
   bool sweep = false;  // this job runs the --sweep-noise levels (else the --noise levels)
 };
@@ -329,6 +338,22 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
   Truth body;
   if (src.loaded) {
     body = *src.loaded;
+  } else if (src.makehuman) {
+    auto made = mannequin::buildMakeHumanSubject(*src.assets, *src.makehuman);
+    if (!made) {
+      RunRecord rec;
+      rec.failed = true;
+      rec.sigma = so.noise.empty() ? 0.0 : so.noise.front();
+      rec.line = fmt::format("{}: MakeHuman body failed: {}", src.makehuman->subjectId,
+                             made.error().message);
+      for (const Config& c : configs) {
+        rec.rules = ruleSetName(c.rules);
+        rec.reading = p4ReadingName(c.reading);
+        out.push_back(rec);
+      }
+      return out;
+    }
+    body = fromSubjectTruth(src.makehuman->subjectId, std::move(made->mesh), made->truth);
   } else {
     auto made = mannequin::makeMannequin(*src.mannequin);
     if (!made) {
@@ -621,6 +646,9 @@ int main(int argc, char** argv) {
   fs::path recordsPath;                  // every run appended as one JSON line
   std::vector<fs::path> summarizePaths;  // print the tables of earlier --records files
   int mannequins = 0, first = 0, threads = 1;
+  int makehumanRandom = 0;  // --makehuman-random N ASSETS_DIR
+  fs::path makehumanAssetsDir;
+  std::optional<mannequin::MakeHumanAssets> makehumanAssets;
   double resolution = 2.0;
   std::vector<P4Reading> readings{P4Reading::Vertical, P4Reading::Midpoint};
   RuleSet base;
@@ -629,16 +657,19 @@ int main(int argc, char** argv) {
     const std::string k = argv[i];
     if (k == "--makehuman" && i + 1 < argc) {
       for (auto& b : makehumanBodies(argv[++i]))
-        bodies.push_back({std::move(b), std::nullopt, static_cast<int>(bodies.size())});
+        bodies.push_back({.loaded = std::move(b), .index = static_cast<int>(bodies.size())});
     } else if (k == "--pair" && i + 2 < argc) {
       if (auto b = exofitBody(argv[i + 1], argv[i + 2])) {
-        bodies.push_back({std::move(*b), std::nullopt, static_cast<int>(bodies.size())});
+        bodies.push_back({.loaded = std::move(*b), .index = static_cast<int>(bodies.size())});
       } else {
         std::fprintf(stderr, "--pair %s %s: cannot read the scan or its truth\n", argv[i + 1],
                      argv[i + 2]);
         return 3;
       }
       i += 2;
+    } else if (k == "--makehuman-random" && i + 2 < argc) {
+      makehumanRandom = std::atoi(argv[++i]);
+      makehumanAssetsDir = argv[++i];
     } else if (k == "--mannequins" && i + 1 < argc) {
       mannequins = std::atoi(argv[++i]);
     } else if (k == "--records" && i + 1 < argc) {
@@ -739,9 +770,29 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (int i = first; i < first + mannequins; ++i)
-    bodies.push_back({std::nullopt, virtualSubject(i, so.seed, resolution), i});
+    bodies.push_back({.mannequin = virtualSubject(i, so.seed, resolution), .index = i});
+  if (makehumanRandom > 0) {
+    auto loaded = mannequin::loadMakeHumanAssets(makehumanAssetsDir);
+    if (!loaded) {
+      std::fprintf(stderr, "--makehuman-random: %s\n", loaded.error().message.c_str());
+      return 3;
+    }
+    makehumanAssets = std::move(*loaded);
+    for (int i = first; i < first + makehumanRandom; ++i) {
+      mannequin::MakeHumanSubjectOptions o =
+          mannequin::randomMakeHumanOptions(static_cast<std::uint64_t>(i) + 1u);
+      const mannequin::ArmPose& pose = *o.pose;
+      o.subjectId =
+          fmt::format("mh{:02d}_{}_{}_{:.0f}_{:.0f}_{:.0f}", i, o.macros.gender < 0.5 ? "f" : "m",
+                      o.side == Side::Right ? "R" : "L", pose.abductionRad / kDeg,
+                      pose.elbowFlexionRad / kDeg, pose.internalRotationRad / kDeg);
+      bodies.push_back({.makehuman = std::move(o), .assets = &*makehumanAssets, .index = i});
+    }
+  }
   if (bodies.empty()) {
-    std::fprintf(stderr, "no bodies (give --makehuman DIR, --pair SCAN TRUTH or --mannequins N)\n");
+    std::fprintf(stderr,
+                 "no bodies (give --makehuman DIR, --pair SCAN TRUTH, --mannequins N or "
+                 "--makehuman-random N ASSETS_DIR)\n");
     return 2;
   }
   // The sweep levels run after every body's --noise levels (a study stopped early then has the

@@ -91,17 +91,19 @@ Result<PosedArm> poseArm(const MakeHumanAssets& assets, const Vertices& rest, Si
                          const ArmPose& pose) {
   const double abdDeg = pose.abductionRad / kDeg, flexDeg = pose.elbowFlexionRad / kDeg,
                rotDeg = pose.internalRotationRad / kDeg;
-  if (!std::isfinite(abdDeg) || abdDeg < kMinAbductionDeg || abdDeg > kMaxAbductionDeg)
+  if (!std::isfinite(abdDeg) || abdDeg < kPoseArmMinAbductionDeg ||
+      abdDeg > kPoseArmMaxAbductionDeg)
     return fail(ErrorCode::InvalidArgument,
-                fmt::format("abduction {:.1f}° is outside {}…{}°", abdDeg, kMinAbductionDeg,
-                            kMaxAbductionDeg));
-  if (!std::isfinite(flexDeg) || flexDeg < kMinElbowFlexionDeg || flexDeg > kMaxElbowFlexionDeg)
+                fmt::format("abduction {:.1f}° is outside {}…{}°", abdDeg, kPoseArmMinAbductionDeg,
+                            kPoseArmMaxAbductionDeg));
+  if (!std::isfinite(flexDeg) || flexDeg < kPoseArmMinElbowFlexionDeg ||
+      flexDeg > kPoseArmMaxElbowFlexionDeg)
     return fail(ErrorCode::InvalidArgument,
                 fmt::format("elbow flexion {:.1f}° is outside {}…{}° (0 = straight arm)", flexDeg,
-                            kMinElbowFlexionDeg, kMaxElbowFlexionDeg));
-  if (!std::isfinite(rotDeg) || std::abs(rotDeg) > kMaxAbsInternalRotationDeg)
+                            kPoseArmMinElbowFlexionDeg, kPoseArmMaxElbowFlexionDeg));
+  if (!std::isfinite(rotDeg) || std::abs(rotDeg) > kPoseArmMaxAbsInternalRotationDeg)
     return fail(ErrorCode::InvalidArgument, fmt::format("internal rotation {:.1f}° is outside ±{}°",
-                                                        rotDeg, kMaxAbsInternalRotationDeg));
+                                                        rotDeg, kPoseArmMaxAbsInternalRotationDeg));
   auto joints = armJoints(assets, rest, side);
   if (!joints) return std::unexpected(joints.error());
   const ArmJoints& j = *joints;

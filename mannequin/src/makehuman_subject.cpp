@@ -351,13 +351,15 @@ Status validateMakeHumanOptions(const MakeHumanSubjectOptions& options) {
   if (options.pose) {
     const double a = options.pose->abductionRad / kDeg, f = options.pose->elbowFlexionRad / kDeg,
                  r = options.pose->internalRotationRad / kDeg;
-    if (!(a >= kMinAbductionDeg && a <= kMaxAbductionDeg && f >= kMinElbowFlexionDeg &&
-          f <= kMaxElbowFlexionDeg && std::abs(r) <= kMaxAbsInternalRotationDeg))
+    if (!(a >= kPoseArmMinAbductionDeg && a <= kPoseArmMaxAbductionDeg &&
+          f >= kPoseArmMinElbowFlexionDeg && f <= kPoseArmMaxElbowFlexionDeg &&
+          std::abs(r) <= kPoseArmMaxAbsInternalRotationDeg))
       return fail(ErrorCode::InvalidArgument,
                   fmt::format("pose {:.1f}°, {:.1f}°, {:.1f}° is outside the limits (abduction "
                               "{}…{}°, elbow flexion {}…{}°, internal rotation ±{}°)",
-                              a, f, r, kMinAbductionDeg, kMaxAbductionDeg, kMinElbowFlexionDeg,
-                              kMaxElbowFlexionDeg, kMaxAbsInternalRotationDeg));
+                              a, f, r, kPoseArmMinAbductionDeg, kPoseArmMaxAbductionDeg,
+                              kPoseArmMinElbowFlexionDeg, kPoseArmMaxElbowFlexionDeg,
+                              kPoseArmMaxAbsInternalRotationDeg));
   }
   return {};
 }

@@ -54,9 +54,9 @@ struct ArmPose {
 };
 
 // Hard limits of poseArm (plain LBS folds the skin beyond them), degrees.
-inline constexpr double kMinAbductionDeg = -10.0, kMaxAbductionDeg = 120.0;
-inline constexpr double kMinElbowFlexionDeg = 5.0, kMaxElbowFlexionDeg = 150.0;
-inline constexpr double kMaxAbsInternalRotationDeg = 90.0;
+inline constexpr double kPoseArmMinAbductionDeg = -10.0, kPoseArmMaxAbductionDeg = 120.0;
+inline constexpr double kPoseArmMinElbowFlexionDeg = 5.0, kPoseArmMaxElbowFlexionDeg = 150.0;
+inline constexpr double kPoseArmMaxAbsInternalRotationDeg = 90.0;
 
 // The posed body and its forward kinematics.
 struct PosedArm {
