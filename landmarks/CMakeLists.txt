@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # landmarks: from a scan to P1–P11, A1–A5 and the joint centres (spec §1–2). PCL (k-d tree, in
-# src/surface_sample.cpp only) and OpenCV (2D images, in src/image_analysis.cpp and
-# src/debug_images.cpp only) stay private to this module.
+# src/surface_sample.cpp only), OpenCV (2D images, in src/image_analysis.cpp and
+# src/debug_images.cpp only) and TBB (the mirror-plane search's nearest-point queries) stay private
+# to this module.
 find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # VTK (pulled in by PCL) needs MPI's C target before PCL is searched.
 find_package(MPI COMPONENTS C)
@@ -19,6 +21,6 @@ exofit_module(landmarks
     src/mesh_queries.cpp
     src/surface_sample.cpp
   PUBLIC_DEPS exofit::core
-  PRIVATE_DEPS fmt::fmt opencv_core opencv_imgproc opencv_imgcodecs ${PCL_LIBRARIES})
+  PRIVATE_DEPS fmt::fmt TBB::tbb opencv_core opencv_imgproc opencv_imgcodecs ${PCL_LIBRARIES})
 target_include_directories(exofit_landmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(exofit_landmarks PRIVATE ${PCL_DEFINITIONS})

@@ -13,6 +13,7 @@
 #include "body_analysis.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -32,20 +33,69 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
-// Trimmed mean distance between the reflected subset and the sample (mm).
+// The squared distance from the mirror image of each point of `subset` to the sample and its
+// nearest sample point, exact for at least the `keep` nearest images; the others may be left at
+// the grid's certain radius² (partner −1). Near the surface the index's grid answers exactly; the
+// reflected arm and a wrong candidate plane put many images far from any point, and those go to
+// the k-d tree only when fewer than `keep` images were certain (otherwise they cannot be among
+// the nearest `keep`: every uncertain image is at least that radius away) and `exact` is set.
+// Without `exact` the uncertain images keep the radius, a lower bound of their distance.
+struct MirrorImages {
+  std::vector<double> d2;
+  std::vector<int> partner;
+  bool lowerBound = false;  // some of the `keep` nearest are only bounded from below
+};
+
+MirrorImages mirrorImages(const SurfaceSample& s, const PointIndex& index,
+                          const std::vector<int>& subset, const Eigen::Vector3d& n, double d,
+                          std::size_t keep, bool exact = true) {
+  const double radius2 = index.certainRadiusMm() * index.certainRadiusMm();
+  MirrorImages out{std::vector<double>(subset.size(), radius2),
+                   std::vector<int>(subset.size(), -1)};
+  const auto image = [&](std::size_t k) -> Eigen::Vector3d {
+    const Eigen::Vector3d p = s.points.row(subset[k]);
+    return p - 2.0 * (n.dot(p) - d) * n;
+  };
+  std::vector<char> certain(subset.size(), 0);
+  tbb::parallel_for(std::size_t(0), subset.size(), [&](std::size_t k) {
+    if (const auto hit = index.nearestIfNear(image(k))) {
+      out.partner[k] = hit->first;
+      out.d2[k] = hit->second;
+      certain[k] = 1;
+    }
+  });
+  const auto near = static_cast<std::size_t>(
+      std::ranges::count_if(out.d2, [&](double v) { return v < radius2; }));
+  if (near >= keep) return out;
+  if (!exact) {
+    out.lowerBound = true;
+    return out;
+  }
+  tbb::parallel_for(std::size_t(0), subset.size(), [&](std::size_t k) {
+    if (certain[k]) return;
+    const auto [j, d2] = index.nearest(image(k));
+    out.partner[k] = j;
+    out.d2[k] = d2;
+  });
+  return out;
+}
+
+// Trimmed mean distance between the reflected subset and the sample (mm). With `exact` false the
+// result may be a lower bound only (`*bounded` is then set): the trimmed mean of the known
+// distances and the grid radius for the rest, which can only be smaller than the true one.
 double mirrorResidual(const SurfaceSample& s, const PointIndex& index,
                       const std::vector<int>& subset, const Eigen::Vector3d& n, double d,
-                      double trim) {
-  std::vector<double> dist;
-  dist.reserve(subset.size());
-  for (int i : subset) {
-    const Eigen::Vector3d p = s.points.row(i);
-    const Eigen::Vector3d q = p - 2.0 * (n.dot(p) - d) * n;
-    dist.push_back(std::sqrt(index.nearest(q).second));
-  }
-  const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(trim * dist.size()));
+                      double trim, bool exact = true, bool* bounded = nullptr) {
+  const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(trim * subset.size()));
+  MirrorImages images = mirrorImages(s, index, subset, n, d, keep, exact);
+  if (bounded) *bounded = images.lowerBound;
+  std::vector<double>& dist = images.d2;
   std::nth_element(dist.begin(), dist.begin() + static_cast<long>(keep) - 1, dist.end());
-  return std::accumulate(dist.begin(), dist.begin() + static_cast<long>(keep), 0.0) / keep;
+  // Summed in ascending order, so the sum does not depend on how the selection arranged them.
+  std::sort(dist.begin(), dist.begin() + static_cast<long>(keep));
+  double sum = 0.0;
+  for (std::size_t k = 0; k < keep; ++k) sum += std::sqrt(dist[k]);
+  return sum / static_cast<double>(keep);
 }
 
 // Reflective ICP: pairs p ↔ nearest(reflect(p)); the plane that maps the best half of the pairs
@@ -63,19 +113,17 @@ void refineMirror(const SurfaceSample& s, const PointIndex& index, const std::ve
     return image - (image - q).dot(nq) * nq;
   };
   for (int iter = 0; iter < 30; ++iter) {
-    std::vector<std::pair<double, int>> pairs;
-    std::vector<int> partner;
-    for (int i : subset) {
-      const Eigen::Vector3d p = s.points.row(i);
-      const Eigen::Vector3d q = p - 2.0 * (n.dot(p) - d) * n;
-      const auto [j, d2] = index.nearest(q);
-      pairs.emplace_back(d2, static_cast<int>(partner.size()));
-      partner.push_back(j);
-    }
-    std::vector<std::pair<double, int>> sorted = pairs;
-    const std::size_t keep = sorted.size() / 2;
+    const std::size_t keep = subset.size() / 2;
     if (keep < 10) return;
+    const MirrorImages images = mirrorImages(s, index, subset, n, d, keep);
+    const std::vector<int>& partner = images.partner;
+    std::vector<std::pair<double, int>> sorted(subset.size());
+    for (std::size_t k = 0; k < subset.size(); ++k) sorted[k] = {images.d2[k], static_cast<int>(k)};
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(keep), sorted.end());
+    // The kept pairs in subset order, so the sums below do not depend on the selection's
+    // arrangement.
+    std::sort(sorted.begin(), sorted.begin() + static_cast<long>(keep),
+              [](const auto& a, const auto& b) { return a.second < b.second; });
     Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
     for (std::size_t k = 0; k < keep; ++k) {
       const int slot = sorted[k].second;
@@ -150,28 +198,58 @@ MirrorPlane findMidSagittal(const SurfaceSample& s, const PointIndex& index,
     Eigen::Vector3d n;
     double d;
   };
-  std::vector<Candidate> candidates;
-  for (int a = 0; a < 60; ++a) {
-    const double theta = a * std::numbers::pi / 60.0;
+  // 60 normal angles × 7 offsets; each candidate has its own slot, so the order (and the stable
+  // sort below) does not depend on the threads.
+  // Only the best kRefined are refined, so a candidate whose residual is certainly worse than
+  // theirs needs no exact residual: first every score or a lower bound of it (the grid alone),
+  // then the exact score of each bounded one that could still be among the best.
+  constexpr int kAngles = 60, kOffsets = 7;
+  constexpr std::size_t kRefined = 4;
+  std::vector<Candidate> candidates(kAngles * kOffsets);
+  std::vector<char> bounded(candidates.size(), 0);
+  const auto biasOf = [&](const Eigen::Vector3d& n) {
+    return 1.0 + 0.3 * std::abs(n.dot(majorDir.cross(vertical).normalized()));
+  };
+  tbb::parallel_for(0, kAngles, [&](int a) {
+    const double theta = a * std::numbers::pi / kAngles;
     const Eigen::Vector3d n = std::cos(theta) * e1 + std::sin(theta) * e2;
     std::vector<double> proj;
     for (int i : coarse) proj.push_back(n.dot(Eigen::Vector3d(s.points.row(i))));
     std::nth_element(proj.begin(), proj.begin() + static_cast<long>(proj.size() / 2), proj.end());
     const double median = proj[proj.size() / 2];
-    for (int k = -3; k <= 3; ++k) {
-      const double d = median + 20.0 * k;
-      const double r = mirrorResidual(s, index, coarse, n, d, 0.5);
-      const double bias = 1.0 + 0.3 * std::abs(n.dot(majorDir.cross(vertical).normalized()));
-      candidates.push_back({r * bias, n, d});
+    for (int k = 0; k < kOffsets; ++k) {
+      const double d = median + 20.0 * (k - kOffsets / 2);
+      const auto slot = static_cast<std::size_t>(a * kOffsets + k);
+      bool isBound = false;
+      const double r = mirrorResidual(s, index, coarse, n, d, 0.5, false, &isBound);
+      bounded[slot] = isBound ? 1 : 0;
+      candidates[slot] = {r * biasOf(n), n, d};
     }
+  });
+  // Branch and bound: in ascending order of score or bound, the bounded ones get their exact
+  // score until the next bound exceeds the kRefined-th best exact score (every later candidate
+  // is then certainly worse than the kRefined best).
+  std::vector<std::size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::ranges::stable_sort(order, {}, [&](std::size_t c) { return candidates[c].score; });
+  std::vector<double> bestScores;  // the kRefined best exact scores so far, ascending
+  for (std::size_t c : order) {
+    if (bestScores.size() == kRefined && candidates[c].score > bestScores.back()) break;
+    Candidate& cand = candidates[c];
+    if (bounded[c])
+      cand.score = mirrorResidual(s, index, coarse, cand.n, cand.d, 0.5) * biasOf(cand.n);
+    bounded[c] = 0;
+    bestScores.insert(std::ranges::upper_bound(bestScores, cand.score), cand.score);
+    if (bestScores.size() > kRefined) bestScores.pop_back();
   }
-  std::ranges::sort(candidates, {}, &Candidate::score);
+  // Candidates left bounded keep their bound as score: it is above every refined one's.
+  std::ranges::stable_sort(candidates, {}, &Candidate::score);
   MirrorPlane best{Eigen::Vector3d::UnitX(), 0.0, std::numeric_limits<double>::infinity()};
   double bestScore = std::numeric_limits<double>::infinity();
   int tried = 0;
   for (const Candidate& c : candidates) {
     // Refine the few best candidates that are not near-duplicates of one already refined.
-    if (tried >= 4) break;
+    if (tried >= static_cast<int>(kRefined)) break;
     ++tried;
     Eigen::Vector3d n = c.n;
     double d = c.d;

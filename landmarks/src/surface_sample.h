@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "exofit/core/mesh.h"
@@ -25,7 +26,8 @@ struct SurfaceSample {
 // samples voxel by voxel.
 SurfaceSample sampleSurface(const Mesh& mesh, double spacingMm);
 
-// Nearest-neighbour queries over a fixed point set (a k-d tree; PCL inside).
+// Nearest-neighbour queries over a fixed point set (a uniform grid for queries near the points,
+// a k-d tree for the rest; PCL inside).
 class PointIndex {
  public:
   explicit PointIndex(const Vertices& points);
@@ -35,6 +37,11 @@ class PointIndex {
 
   // Index of the nearest point and its squared distance (mm²); -1 when the set is empty.
   std::pair<int, double> nearest(const Eigen::Vector3d& query) const;
+  // The same when the nearest point is certain from the index's grid alone (a query near the
+  // points; much faster than the tree); nullopt means the nearest point is at least
+  // certainRadiusMm() away (or the set has fewer than two points).
+  std::optional<std::pair<int, double>> nearestIfNear(const Eigen::Vector3d& query) const;
+  double certainRadiusMm() const;
   // Indices of the points within radiusMm of query.
   std::vector<int> within(const Eigen::Vector3d& query, double radiusMm) const;
   // The k nearest indices.
