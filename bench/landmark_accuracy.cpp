@@ -14,7 +14,8 @@
 //                            [--records FILE.jsonl] [--summarize FILE.jsonl]...
 //                            [--readings vertical,midpoint] [--rules spec,candidate,GH/ELBOW/WRIST]
 //                            [--gh deltoid_midpoint|humerus_axis] [--elbow fold_line|axes_crossing]
-//                            [--wrist section_centroid|forearm_axis] [--debug DIR]
+//                            [--wrist section_centroid|forearm_axis] [--gh-depth F]
+//                            [--debug DIR]
 //                            [--save-scans DIR]
 //
 // Bodies: the MakeHuman posed samples (DIR/NAME.ply + NAME.json, truth = the rig's joints; P1 is
@@ -36,6 +37,8 @@
 // and P4 reading (the same scan for all of them). Without --rules the one rule set is the
 // detector's default (humerus_axis/axes_crossing/forearm_axis) as changed by --gh, --elbow and
 // --wrist; `--rules spec` is the paper's (deltoid_midpoint/fold_line/section_centroid).
+// --gh-depth F places P4′ at F of the way from P6 to P5 under every rule set (default: the
+// detector's, the paper's midpoint 0.5).
 // --noise levels are run on every body, then --sweep-noise levels on the bodies numbered below
 // --sweep-bodies.
 // --records appends every run (errors and the signed per-run line) to a JSON-lines file;
@@ -159,6 +162,10 @@ Truth fromSubjectTruth(std::string name, Mesh mesh, const SubjectTruth& truth) {
   for (const auto& [id, p] : truth.landmarksMm) t.points[std::string(landmarkName(id))] = p;
   if (const auto bp = truth.pointsMm.find("back_plate"); bp != truth.pointsMm.end())
     t.points["back plate"] = bp->second;
+  // The spec's P4 (reading b) constructed on the mannequin's exact silhouette: how far the
+  // construction itself is from GH on this body model, whatever the detector does.
+  if (const auto p4b = truth.pointsMm.find("P4b_coronal"); p4b != truth.pointsMm.end())
+    t.points["P4b exact"] = p4b->second;
   if (truth.axes) {
     t.axes["A1"] = truth.axes->a1.direction;
     t.axes["A2"] = truth.axes->a2.direction;
@@ -275,6 +282,7 @@ struct StudyOptions {
   bool simulate = false;
   double spacing = 2.0;
   double armRingStepMm = 0.0;  // the scan simulator's rings of views round the forearm (0: none)
+  double ghDepthFraction = LandmarkOptions{}.ghDepthFraction;  // --gh-depth
   fs::path debugDir;
   fs::path saveDir;  // --save-scans: every simulated scan (mm) and its truth, to rerun one by hand
 };
@@ -300,6 +308,16 @@ void score(const LandmarkResult& r, const Truth& b, RunRecord& rec) {
   point("elbow", r.joints.elbowMm);
   point("wrist", r.joints.wristMm);
   for (const auto& [id, l] : r.landmarks) point(std::string(landmarkName(id)), l.positionMm);
+  // GH in the coronal plane and in depth; and the construction's own floor (truth only).
+  {
+    const Eigen::Vector3d dgh = b.bodyFromMesh * (r.joints.ghMm - b.points.at("GH"));
+    err["GH (coronal)"] = std::hypot(dgh.x(), dgh.z());
+    err["GH (depth)"] = std::abs(dgh.y());
+    if (b.points.contains("P4b exact")) {
+      const Eigen::Vector3d f = b.bodyFromMesh * (b.points.at("P4b exact") - b.points.at("GH"));
+      err["GH floor: P4 (b) on the exact silhouette (coronal)"] = std::hypot(f.x(), f.z());
+    }
+  }
   // SC in the coronal plane (the rig SC lies deep; the depth along A1 does not matter).
   const Eigen::Vector3d dsc = b.bodyFromMesh * (r.joints.scMm - b.points.at("SC"));
   err["SC (coronal)"] = std::hypot(dsc.x(), dsc.z());
@@ -445,6 +463,7 @@ std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
         options.detection.elbow = cfg.rules.elbow;
         options.detection.wrist = cfg.rules.wrist;
         options.detection.p4 = cfg.reading;
+        options.detection.ghDepthFraction = so.ghDepthFraction;
         if (!so.debugDir.empty()) {
           options.pictures = landmarks::DebugPictures::Files;
           options.debugDir =
@@ -734,6 +753,12 @@ int main(int argc, char** argv) {
         return 2;
       }
       base.wrist = *r;
+    } else if (k == "--gh-depth" && i + 1 < argc) {
+      so.ghDepthFraction = std::atof(argv[++i]);
+      if (!(so.ghDepthFraction >= 0.0 && so.ghDepthFraction <= 1.0)) {
+        std::fprintf(stderr, "--gh-depth: a fraction from P6 (0) to P5 (1)\n");
+        return 2;
+      }
     } else if (k == "--save-scans" && i + 1 < argc) {
       so.saveDir = argv[++i];
     } else if (k == "--debug" && i + 1 < argc) {

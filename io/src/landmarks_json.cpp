@@ -38,6 +38,7 @@ json optionsJson(const LandmarkOptions& o) {
           {"bulge_scale_mm", o.bulgeScaleMm},
           {"min_confidence", o.minConfidence},
           {"ring_fraction", o.ringFraction},
+          {"gh_depth_fraction", o.ghDepthFraction},
           {"frame_given", o.givenFrame.has_value()}};
 }
 
@@ -105,6 +106,16 @@ Result<LandmarkOptions> optionsFrom(const json& j) {
     auto v = requireNumber(j, "ring_fraction", w);
     if (!v) return pass(v);
     o.ringFraction = *v;
+  }
+  // Absent in files written before it existed: the paper's midpoint, which they used.
+  o.ghDepthFraction = 0.5;
+  if (j.contains("gh_depth_fraction")) {
+    auto v = requireNumber(j, "gh_depth_fraction", w);
+    if (!v) return pass(v);
+    if (!(*v >= 0.0 && *v <= 1.0))
+      return fail(ErrorCode::SchemaMismatch,
+                  fmt::format("landmarks.options.gh_depth_fraction is {}; it must lie in 0–1", *v));
+    o.ghDepthFraction = *v;
   }
   return o;
 }

@@ -277,7 +277,7 @@ Status shoulderCentre(Work& w) {
         {c, fallback ? "nearest samples (hole on the line)" : "line hit", front, "mm"});
   w.put(LandmarkId::P6, p6,
         {c, fallback ? "nearest samples (hole on the line)" : "line hit", -back, "mm"});
-  Vector3d p4p = 0.5 * (p5 + p6);
+  Vector3d p4p = p6 + w.options->ghDepthFraction * (p5 - p6);
   LandmarkQuality q{c, "shoulder thickness along A2", thickness, "mm"};
   if (w.options->gh == GhRule::HumerusAxis) {
     // A3 runs through P4′ and A2 through P4, so in the coronal view the GH centre is where the
@@ -919,6 +919,10 @@ Result<LandmarkDetection> detectLandmarks(const Mesh& scanMm, const LandmarkOpti
   const auto report = [&](std::string_view stage, double f) {
     if (progress) progress(stage, f);
   };
+  if (!(options.ghDepthFraction >= 0.0 && options.ghDepthFraction <= 1.0))
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("GH depth fraction {} is outside 0 (P6) … 1 (P5)", options.ghDepthFraction));
   report("body frame", 0.0);
   LandmarkDetection out;
   out.result.options = options;

@@ -32,6 +32,7 @@ struct LandmarksCommandOptions {
   std::string gh = std::string(ghRuleName(LandmarkOptions{}.gh));
   std::string elbow = std::string(elbowRuleName(LandmarkOptions{}.elbow));
   std::string wrist = std::string(wristRuleName(LandmarkOptions{}.wrist));
+  double ghDepth = LandmarkOptions{}.ghDepthFraction;
   std::string debug;
   CommonOptions common;
 };
@@ -54,6 +55,7 @@ int runLandmarks(const LandmarksCommandOptions& o) {
   options.gh = *parseGhRule(o.gh);
   options.elbow = *parseElbowRule(o.elbow);
   options.wrist = *parseWristRule(o.wrist);
+  options.ghDepthFraction = o.ghDepth;
   if (!o.frame.empty()) {
     const Result<io::GivenFrame> frame = io::readFrame(o.frame);
     if (!frame) return reportError(frame.error(), o.common);
@@ -205,6 +207,13 @@ void addLandmarksCommand(CLI::App& app, CommandRunner& runner) {
                   "middle of P5-P6 (the paper's rule, [PM18])")
       ->check(CLI::IsMember({"humerus_axis", "deltoid_midpoint"}))
       ->default_str(o->gh);
+  cmd->add_option(
+         "--gh-depth", o->ghDepth,
+         "Depth of P4' on A2 as the fraction of the way from P6 (0, behind) to P5 (1, "
+         "in front); 0.5 is the paper's midpoint, 0.56 measured better (docs/landmarks.md, "
+         "Choices)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_str(fmt::format("{}", o->ghDepth));
   cmd->add_option("--elbow", o->elbow,
                   "Elbow centre P11 on A3: axes_crossing = where the humerus and forearm axes "
                   "meet (default, measured better), fold_line = A3 x L6 through the fold "

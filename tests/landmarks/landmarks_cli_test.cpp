@@ -84,6 +84,32 @@ TEST(LandmarksCli, WritesLandmarksAndPictures) {
   EXPECT_FALSE(fs::exists(scratch("x.json")));
 }
 
+// --gh-depth moves P4′ along A2 between P6 and P5 and nothing before it; the file records it.
+TEST(LandmarksCli, GhDepthMovesTheGhCentreAlongA2) {
+  const fs::path scan = test::posedSampleDir() / "m_avg.ply";
+  if (!fs::exists(scan)) GTEST_SKIP() << "shared data absent: " << scan;
+  const fs::path mid = scratch("depth_mid.json"), front = scratch("depth_front.json");
+  ASSERT_EQ(run("landmarks " + scan.string() + " --out " + mid.string()), 0);
+  ASSERT_EQ(run("landmarks " + scan.string() + " --out " + front.string() + " --gh-depth 0.56"), 0);
+  const auto a = io::readLandmarks(mid), b = io::readLandmarks(front);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->result.options.ghDepthFraction, 0.5);
+  EXPECT_EQ(b->result.options.ghDepthFraction, 0.56);
+  const auto at = [](const io::LandmarksDocument& d, LandmarkId id) {
+    return d.result.landmarks.at(id).positionMm;
+  };
+  for (const LandmarkId id : {LandmarkId::P2, LandmarkId::P4, LandmarkId::P5, LandmarkId::P6})
+    EXPECT_LT((at(*a, id) - at(*b, id)).norm(), 1e-6) << landmarkName(id);
+  const Eigen::Vector3d step = at(*b, LandmarkId::P4Prime) - at(*a, LandmarkId::P4Prime);
+  const Eigen::Vector3d p6p5 = at(*a, LandmarkId::P5) - at(*a, LandmarkId::P6);
+  EXPECT_LT((step - 0.06 * p6p5).norm(), 1e-6) << step.transpose();
+  EXPECT_LT((b->result.joints.ghMm - at(*b, LandmarkId::P4Prime)).norm(), 1e-6);
+  EXPECT_EQ(run("landmarks " + scan.string() + " --out " + scratch("depth_bad.json").string() +
+                " --gh-depth 1.2"),
+            2);
+  EXPECT_FALSE(fs::exists(scratch("depth_bad.json")));
+}
+
 TEST(LandmarksCli, BadInputsExitThreeWithoutOutput) {
   const fs::path sphere = scratch("sphere.ply");
   ASSERT_TRUE(io::writeMesh(sphere, test::uvSphere(250.0, 40, 80)));

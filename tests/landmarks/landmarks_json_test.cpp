@@ -30,6 +30,7 @@ LandmarkResult sampleResult() {
   r.options.p4 = P4Reading::Midpoint;
   r.options.l3 = L3Sense::TowardNeck;
   r.options.ringFraction = 0.45;
+  r.options.ghDepthFraction = 0.625;
   r.options.gh = GhRule::HumerusAxis;
   r.options.elbow = ElbowRule::AxesCrossing;
   r.options.wrist = WristRule::ForearmAxis;
@@ -62,6 +63,7 @@ TEST(LandmarksJson, RoundTrip) {
   EXPECT_EQ(r.options.p4, P4Reading::Midpoint);
   EXPECT_EQ(r.options.l3, L3Sense::TowardNeck);
   EXPECT_EQ(r.options.ringFraction, 0.45);
+  EXPECT_EQ(r.options.ghDepthFraction, 0.625);
   EXPECT_EQ(r.options.gh, GhRule::HumerusAxis);
   EXPECT_EQ(r.options.elbow, ElbowRule::AxesCrossing);
   EXPECT_EQ(r.options.wrist, WristRule::ForearmAxis);
@@ -110,6 +112,14 @@ TEST(LandmarksJson, CorruptDocumentsNameTheField) {
   const auto older = replaced("\"gh_rule\": \"humerus_axis\",", "");
   ASSERT_TRUE(older) << older.error().message;
   EXPECT_EQ(older->result.options.gh, GhRule::DeltoidMidpoint);
+  // The GH depth: absent is the paper's midpoint; outside 0–1 is named.
+  const auto noDepth = replaced("\"gh_depth_fraction\": 0.625,", "");
+  ASSERT_TRUE(noDepth) << noDepth.error().message;
+  EXPECT_EQ(noDepth->result.options.ghDepthFraction, 0.5);
+  const auto badDepth = replaced("\"gh_depth_fraction\": 0.625", "\"gh_depth_fraction\": 1.5");
+  ASSERT_FALSE(badDepth);
+  EXPECT_EQ(badDepth.error().code, ErrorCode::SchemaMismatch);
+  EXPECT_NE(badDepth.error().message.find("gh_depth_fraction"), std::string::npos);
 }
 
 TEST(OverridesJson, RoundTripAndErrors) {

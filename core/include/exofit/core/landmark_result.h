@@ -79,6 +79,12 @@ struct LandmarkOptions {
   GhRule gh = GhRule::HumerusAxis;                       // where P4′ lies on A2 (measured best)
   ElbowRule elbow = ElbowRule::AxesCrossing;             // how P11 is placed on A3 (measured)
   WristRule wrist = WristRule::ForearmAxis;              // where P8 lies in its section
+  // P4′'s depth on A2 as the fraction of the way from P6 (0, behind) to P5 (1, in front). The
+  // spec's midpoint is 0.5. 0.56 (fitted on the 9 MakeHuman posed samples) measured better on
+  // 30 other MakeHuman bodies and 50 virtual subjects, but is not the default yet: on
+  // samples/subject_c it leaves the upper-arm link 2.96 mm thick at a ramp bend
+  // (docs/landmarks.md, Choices).
+  double ghDepthFraction = 0.5;
   double sampleSpacingMm = 4.0;    // working resolution of the surface sample, mm
   double silhouettePixelMm = 1.0;  // pixel size of the coronal projection, mm
   double scDepthMm = 20.0;         // SC joint centre behind the P1 skin point along A1, mm
