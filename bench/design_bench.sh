@@ -4,7 +4,7 @@
 # a second run (everything reused), a re-run after a one-landmark override, and a large scan.
 #   bench/design_bench.sh [BUILD_DIR] [LARGE_SCAN.ply]
 # Prints a Markdown table (docs/performance.md). The large scan defaults to a mannequin meshed
-# finely enough for about 500 k vertices.
+# at 1.55 mm: about 508 k vertices (0.9 mm gives 1.5 M).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -51,9 +51,9 @@ done
 large=${2:-}
 if [[ -z "$large" ]]; then
   large=$work/large.ply
-  "$exofit" mannequin --preset male-50 --resolution 0.9 --out "$large" \
+  "$exofit" mannequin --preset male_p50 --resolution 1.55 --out "$large" \
     --truth "$work/large.truth.json" > /dev/null
 fi
-vertices=$("$exofit" inspect "$large" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["vertices"])')
+vertices=$("$exofit" inspect "$large" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["validation"]["vertices"])')
 "$exofit" design "$large" --out "$work/large" --json --quiet > "$work/large.json" || true
 row "large scan ($vertices vertices), first run" "$work/large.json"
