@@ -353,40 +353,33 @@ void score(const LandmarkResult& r, const Truth& b, RunRecord& rec) {
 std::vector<RunRecord> runBody(const BodySource& src, const StudyOptions& so,
                                const std::vector<Config>& configs, std::string& progressName) {
   std::vector<RunRecord> out;
+  // A body that could not be built: one failed record per configuration.
+  const auto failedBody = [&](const std::string& line) {
+    RunRecord rec;
+    rec.failed = true;
+    rec.sigma = so.noise.empty() ? 0.0 : so.noise.front();
+    rec.line = line;
+    for (const Config& c : configs) {
+      rec.rules = ruleSetName(c.rules);
+      rec.reading = p4ReadingName(c.reading);
+      out.push_back(rec);
+    }
+    return out;
+  };
   Truth body;
   if (src.loaded) {
     body = *src.loaded;
   } else if (src.makehuman) {
     auto made = mannequin::buildMakeHumanSubject(*src.assets, *src.makehuman);
-    if (!made) {
-      RunRecord rec;
-      rec.failed = true;
-      rec.sigma = so.noise.empty() ? 0.0 : so.noise.front();
-      rec.line = fmt::format("{}: MakeHuman body failed: {}", src.makehuman->subjectId,
-                             made.error().message);
-      for (const Config& c : configs) {
-        rec.rules = ruleSetName(c.rules);
-        rec.reading = p4ReadingName(c.reading);
-        out.push_back(rec);
-      }
-      return out;
-    }
+    if (!made)
+      return failedBody(fmt::format("{}: MakeHuman body failed: {}", src.makehuman->subjectId,
+                                    made.error().message));
     body = fromSubjectTruth(src.makehuman->subjectId, std::move(made->mesh), made->truth);
   } else {
     auto made = mannequin::makeMannequin(*src.mannequin);
-    if (!made) {
-      RunRecord rec;
-      rec.failed = true;
-      rec.sigma = so.noise.empty() ? 0.0 : so.noise.front();
-      rec.line =
-          fmt::format("{}: mannequin failed: {}", src.mannequin->subjectId, made.error().message);
-      for (const Config& c : configs) {
-        rec.rules = ruleSetName(c.rules);
-        rec.reading = p4ReadingName(c.reading);
-        out.push_back(rec);
-      }
-      return out;
-    }
+    if (!made)
+      return failedBody(
+          fmt::format("{}: mannequin failed: {}", src.mannequin->subjectId, made.error().message));
     body = fromSubjectTruth(src.mannequin->subjectId, std::move(made->mesh), made->truth);
   }
   progressName = body.name;

@@ -80,6 +80,19 @@ MirrorImages mirrorImages(const SurfaceSample& s, const PointIndex& index,
   return out;
 }
 
+// Σ area · n nᵀ over the samples that `take` accepts: its least eigenvector is the direction the
+// normals avoid (a tube's axis).
+template <class Filter>
+Eigen::Matrix3d normalScatter(const SurfaceSample& s, Filter take) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (!take(i)) continue;
+    const Eigen::Vector3d n = s.normals.row(i);
+    m += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
+  }
+  return m;
+}
+
 // Trimmed mean distance between the reflected subset and the sample (mm). With `exact` false the
 // result may be a lower bound only (`*bounded` is then set): the trimmed mean of the known
 // distances and the grid radius for the rest, which can only be smaller than the true one.
@@ -238,7 +251,6 @@ MirrorPlane findMidSagittal(const SurfaceSample& s, const PointIndex& index,
     Candidate& cand = candidates[c];
     if (bounded[c])
       cand.score = mirrorResidual(s, index, coarse, cand.n, cand.d, 0.5) * biasOf(cand.n);
-    bounded[c] = 0;
     bestScores.insert(std::ranges::upper_bound(bestScores, cand.score), cand.score);
     if (bestScores.size() > kRefined) bestScores.pop_back();
   }
@@ -813,13 +825,8 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
   constexpr double kMinTurnDeg = 3.0;
   const auto refinedOnTrunk = [&](Result<BodyAnalysis> r) -> Result<BodyAnalysis> {
     if (!r) return r;
-    Eigen::Matrix3d mt = Eigen::Matrix3d::Zero();
-    for (Eigen::Index i = 0; i < s.size(); ++i) {
-      if (r->part[static_cast<std::size_t>(i)] != Part::Trunk) continue;
-      const Eigen::Vector3d n = s.normals.row(i);
-      mt += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> trunkEig(mt);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> trunkEig(normalScatter(
+        s, [&](Eigen::Index i) { return r->part[static_cast<std::size_t>(i)] == Part::Trunk; }));
     const double trunkRatio =
         trunkEig.eigenvalues()(0) / std::max(trunkEig.eigenvalues()(1), 1e-12);
     const Eigen::Vector3d v = trunkEig.eigenvectors().col(0);
@@ -838,12 +845,8 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
   // normals add to the count, so that direction can be another body axis: the other two
   // principal directions are tried too, and the one under which an arm in the scan posture is
   // found with the highest frame confidence wins.
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    const Eigen::Vector3d n = s.normals.row(i);
-    m += s.area[static_cast<std::size_t>(i)] * n * n.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(
+      normalScatter(s, [](Eigen::Index) { return true; }));
   const double ratio = eig.eigenvalues()(0) / std::max(eig.eigenvalues()(1), 1e-12);
   // An upright trunk's normals lie mostly horizontal; normals spread evenly over all directions
   // (a ball, a blob) leave no vertical to find.

@@ -239,10 +239,9 @@ std::optional<std::pair<int, double>> PointIndex::nearestIfNear(const Eigen::Vec
 
 std::pair<int, double> PointIndex::nearest(const Eigen::Vector3d& q) const {
   if (impl_->cloud->empty()) return {-1, 0.0};
+  if (const auto hit = nearestIfNear(q)) return *hit;
   const pcl::PointXYZ p(static_cast<float>(q.x()), static_cast<float>(q.y()),
                         static_cast<float>(q.z()));
-  if (const auto hit = gridNearest(impl_->grid, p))
-    return {hit->first, static_cast<double>(hit->second)};
   // Called from several threads: the result buffers are the thread's own.
   thread_local std::vector<int> idx(1);
   thread_local std::vector<float> d2(1);
