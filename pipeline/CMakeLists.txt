@@ -22,6 +22,7 @@ exofit_module(pipeline
     src/design_workspace.cpp
     src/part_design.cpp
     src/report_html.cpp
+    src/skin_cache.cpp
     src/stage_cache.cpp
     ${EXOFIT_REPORT_ASSETS_CPP}
   PUBLIC_DEPS exofit::core exofit::cadgen

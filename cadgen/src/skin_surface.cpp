@@ -286,4 +286,20 @@ Result<SkinSurface> buildSkinSurface(const Mesh& scan, const SkinSurfaceOptions&
   return SkinSurface(std::move(impl));
 }
 
+Result<SkinSurface> skinSurfaceFromClosedMesh(Mesh closed, SkinReport report) {
+  if (closed.faceCount() < 4)
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("a closed skin needs at least 4 faces; this one has {}", closed.faceCount()));
+  if (closed.faces.minCoeff() < 0 || closed.faces.maxCoeff() >= closed.vertexCount())
+    return fail(
+        ErrorCode::InvalidArgument,
+        fmt::format("a face of the skin names a vertex outside 0…{}", closed.vertexCount() - 1));
+  auto impl = std::make_unique<SkinSurface::Impl>();
+  impl->mesh = std::move(closed);
+  impl->report = std::move(report);
+  impl->build();
+  return SkinSurface(std::move(impl));
+}
+
 }  // namespace exofit::cadgen

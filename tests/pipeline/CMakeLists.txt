@@ -13,6 +13,7 @@ exofit_test(pipeline
     cmd_subject_test.cpp
     report_html_test.cpp
     stage_cache_test.cpp
+    skin_cache_test.cpp
     ../support/cli_runner.cpp
     ../support/makehuman_test_data.cpp
     ../support/synthetic_subject.cpp
@@ -20,6 +21,8 @@ exofit_test(pipeline
     ../support/test_meshes.cpp
   DEPS exofit::pipeline exofit::io exofit::kinematics exofit::mannequin exofit::cadgen
        nlohmann_json::nlohmann_json)
+# skin_cache_test reads the pipeline's internal skin cache header.
+target_include_directories(exofit_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
 # The tests run the built CLI, so it must exist before they do.
 add_dependencies(exofit_pipeline_tests exofit)
 

@@ -212,6 +212,62 @@ TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
   EXPECT_NE(test::readBytes(dir / "out" / "landmarks.json"), landmarksBytes);
 }
 
+// The closed skin depends on the scan only: a re-run after an override reads it back from
+// .cache/skin.bin, and the parts built on it are the bytes a run that closes the scan afresh
+// (--no-cache, another folder) writes.
+TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
+  const auto scans = samples();
+  ASSERT_FALSE(scans.empty());
+  test::TempDir dir("exofit_design_skin_cache");
+  const std::string out = (dir / "out").string(), fresh = (dir / "fresh").string();
+  test::CliResult r;
+  const json first = runDesign({scans[0].string(), "--out", out}, &r);
+  ASSERT_TRUE(designedThrough(first, r.exitCode)) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(dir / "out" / ".cache" / "skin.bin"));
+  const auto skinWritten = fs::last_write_time(dir / "out" / ".cache" / "skin.bin");
+  const auto before = io::readLandmarks(dir / "out" / "landmarks.json");
+  ASSERT_TRUE(before);
+  const Eigen::Vector3d p8 = before->result.landmarks.at(LandmarkId::P8).positionMm;
+  const Eigen::Vector3d moved = p8 + 10.0 * (p8 - before->result.joints.elbowMm).normalized();
+  const json override = {{"schema", "exofit.landmark_overrides"},
+                         {"schema_version", 1},
+                         {"units", "mm"},
+                         {"frame", "scan"},
+                         {"landmarks_mm", {{"P8", {moved.x(), moved.y(), moved.z()}}}}};
+  test::writeBytes(dir / "override.json", override.dump());
+  const std::vector<std::string> withOverride{"--override", (dir / "override.json").string()};
+
+  std::vector<std::string> args{scans[0].string(), "--out", out};
+  args.insert(args.end(), withOverride.begin(), withOverride.end());
+  const json rerun = runDesign(args, &r);
+  ASSERT_TRUE(designedThrough(rerun, r.exitCode)) << r.err;
+  std::string partsNote;
+  for (const json& stage : rerun["stages"])
+    if (stage["stage"] == "parts") partsNote = stage.value("note", "");
+  if (r.exitCode == 0) {
+    EXPECT_NE(partsNote.find("closed skin read from"), std::string::npos) << partsNote;
+  }
+  // Read, not rewritten (a write replaces the file).
+  EXPECT_EQ(fs::last_write_time(dir / "out" / ".cache" / "skin.bin"), skinWritten);
+
+  args = {scans[0].string(), "--out", fresh, "--no-cache"};
+  args.insert(args.end(), withOverride.begin(), withOverride.end());
+  const json reference = runDesign(args, &r);
+  ASSERT_TRUE(designedThrough(reference, r.exitCode)) << r.err;
+  EXPECT_EQ(test::readBytes(dir / "out" / "params.json"),
+            test::readBytes(dir / "fresh" / "params.json"));
+  EXPECT_EQ(test::readBytes(dir / "out" / "parts.json"),
+            test::readBytes(dir / "fresh" / "parts.json"));
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "fresh" / "parts")) {
+    const fs::path mine = dir / "out" / "parts" / entry.path().filename();
+    ASSERT_TRUE(fs::is_regular_file(mine)) << mine;
+    EXPECT_EQ(test::readBytes(mine), test::readBytes(entry.path())) << mine.filename();
+    ++compared;
+  }
+  EXPECT_GT(compared, 0);
+}
+
 TEST(DesignCli, AFailingStageStopsWithItsCodeAndKeepsEarlierOutputs) {
   test::TempDir dir("exofit_design_failure");
   // A closed box is a valid mesh of body size, but not a body: the landmark stage refuses it.

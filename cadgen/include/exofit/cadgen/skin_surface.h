@@ -69,12 +69,19 @@ class SkinSurface {
  private:
   explicit SkinSurface(std::unique_ptr<Impl> impl);
   friend Result<SkinSurface> buildSkinSurface(const Mesh&, const SkinSurfaceOptions&);
+  friend Result<SkinSurface> skinSurfaceFromClosedMesh(Mesh, SkinReport);
   std::unique_ptr<Impl> impl_;
 };
 
 // Closes `scan` (mm) into a skin. Errors: TooFewElements (nothing usable), ProcessingFailed
 // (FillHoles could not close the scan, or the wrap failed), naming the cause.
 Result<SkinSurface> buildSkinSurface(const Mesh& scan, const SkinSurfaceOptions& options = {});
+
+// A skin from a surface buildSkinSurface closed earlier (its mesh() and report(), e.g. read
+// back from a cache): only the query structures are rebuilt, so every distance is the same as
+// on the original. The mesh must be closed and outward; only its indices are checked here.
+// Errors: InvalidArgument (no faces, or a face naming a vertex that does not exist).
+Result<SkinSurface> skinSurfaceFromClosedMesh(Mesh closedMm, SkinReport report);
 
 // The skin's signed distance on a lattice over a box, computed on first use and interpolated
 // trilinearly: a part samples its distance function millions of times, the lattice asks the

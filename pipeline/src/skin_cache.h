@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The closed skin of a design run, kept between runs (internal to pipeline). Closing a scan
+// costs most of the parts stage (the alpha wrap: 49 s of 81 s on subject_a) and depends only
+// on the scan and the closure options, not on the landmarks; a re-run after a landmark
+// override reads it back instead. The file is `DIR/.cache/skin.bin` (docs/formats.md): a text
+// header with the key, the counts, the SkinReport and the payload's SHA-256, then the vertices
+// as little-endian float64 and the faces as int32, so the skin read back is bit-identical.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "exofit/cadgen/skin_surface.h"
+#include "exofit/core/error.h"
+
+namespace exofit::pipeline::detail {
+
+// The skin stored at `path` under `key`; nullopt when the file is missing, holds another key,
+// or does not read back whole (truncated, payload hash differs): the caller then closes the
+// scan again and overwrites it.
+std::optional<cadgen::SkinSurface> readSkinCache(const std::filesystem::path& path,
+                                                 const std::string& key);
+
+// Stores `skin` at `path` under `key`, atomically. Errors: OutputWriteFailed.
+Status writeSkinCache(const std::filesystem::path& path, const std::string& key,
+                      const cadgen::SkinSurface& skin);
+
+}  // namespace exofit::pipeline::detail
