@@ -12,6 +12,7 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/alpha_wrap_3.h>
@@ -239,16 +240,36 @@ Result<SkinSurface> buildSkinSurface(const Mesh& scan, const SkinSurfaceOptions&
   if (sm.number_of_faces() < 4)
     return fail(ErrorCode::TooFewElements, "nothing of the scan is left after clean-up");
 
-  const bool closedScan = CGAL::is_closed(sm);
+  // The holes are filled whatever the closure: the wrap needs a closed input too, or its ball
+  // goes through a hole and wraps both sides of the open scan into a sheet (found 2026-12-24:
+  // `--skin wrap` on subject_c gave a skin on which 7 of 9 parts failed, in 395 s).
+  if (CGAL::is_closed(sm)) {
+    r.method = "closed scan";
+  } else {
+    fillHoles(sm, o, r);
+    r.method = "holes filled";
+  }
   bool valid = false;
   if (o.closure != SkinClosure::AlphaWrap) {
-    if (closedScan) {
-      r.method = "closed scan";
-    } else {
-      fillHoles(sm, o, r);
-      r.method = "holes filled";
-    }
     valid = isValidSolid(sm);
+    if (!valid && CGAL::is_closed(sm) && o.repairCrossings) {
+      // A scan crosses itself in a few places (overlapping views), and a filled crop edge can
+      // pass through the skin beside it; both are local. CGAL removes the crossing faces and
+      // refills them by patches, so everywhere else the skin stays the scan itself.
+      SurfaceMesh repaired = sm;
+      std::vector<std::pair<FaceIndex, FaceIndex>> crossings;
+      PMP::self_intersections<CGAL::Parallel_if_available_tag>(repaired,
+                                                               std::back_inserter(crossings));
+      PMP::experimental::remove_self_intersections(repaired,
+                                                   CGAL::parameters::preserve_genus(false));
+      if (isValidSolid(repaired)) {
+        valid = true;
+        sm = std::move(repaired);
+        r.crossingsRepaired = static_cast<int>(crossings.size());
+        r.method += fmt::format(", {} crossing face pair{} repaired", r.crossingsRepaired,
+                                r.crossingsRepaired == 1 ? "" : "s");
+      }
+    }
     if (!valid && o.closure == SkinClosure::FillHoles)
       return fail(
           ErrorCode::ProcessingFailed,

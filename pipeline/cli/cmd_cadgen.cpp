@@ -136,7 +136,9 @@ void addCadgenCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--bearing", o->bearing,
                   "Bearing at J1, J2, J4, J5 (608, 688, 625, MR128, 623, MR105, MR85, MR63) or pin")
       ->default_str("688");
-  cmd->add_option("--skin", o->skin, "How the scan is closed: auto, fill (holes) or wrap")
+  cmd->add_option("--skin", o->skin, "How the scan is closed: auto (fill the holes and repair crossing faces; when a part then "
+                  "fails, build every part again on the alpha wrap and keep the better set), fill "
+                  "(holes only) or wrap (fill, then alpha-wrap: about a minute)")
       ->check(CLI::IsMember({"auto", "fill", "wrap"}))
       ->default_str("auto");
   cmd->add_option("--ring-position", o->ringPositionMm,

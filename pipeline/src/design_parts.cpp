@@ -9,7 +9,6 @@
 #include "exofit/io/params_json.h"
 #include "exofit/pipeline/part_design.h"
 #include "exofit/pipeline/version.h"
-#include "skin_cache.h"
 
 namespace exofit::pipeline::detail {
 
@@ -26,59 +25,30 @@ Result<StageKey> partsKey(StageContext& c) {
   return key;
 }
 
-namespace {
-
-// What the closed skin depends on: the scan, its unit, how it is closed, and the build.
-std::string skinKey(const StageContext& c, const cadgen::SkinSurfaceOptions& o) {
-  StageKey key("skin");
-  key.add("exofit", c.build).add("scan", c.scanSha256);
-  key.add("units", c.options.units ? unitName(*c.options.units) : "auto");
-  key.add("closure", fmt::format("{}", int(o.closure)));
-  key.add("fair_rim_max_mm", fmt::format("{}", o.fairRimMaxMm));
-  key.add("alpha_radius_mm", fmt::format("{}", o.alphaRadiusMm));
-  key.add("wrap_offset_mm", fmt::format("{}", o.wrapOffsetMm));
-  key.add("min_piece_area_fraction", fmt::format("{}", o.minPieceAreaFraction));
-  key.add("deviation_samples", fmt::format("{}", o.deviationSamples));
-  return key.digest();
-}
-
-}  // namespace
-
 Result<StageOutput> runPartsStage(StageContext& c) {
   auto params = io::readParams(c.outDir / kParamsFile);
   if (!params) return std::unexpected(params.error());
-  auto layout = cadgen::layoutFromParameters(*params);
-  if (!layout) return std::unexpected(layout.error());
+  auto scan = c.scanMm();
+  if (!scan) return std::unexpected(scan.error());
   PartDesignOptions options;
   options.cadgen.voxelMm = c.options.partVoxelMm;
   options.cadgen.shoulder = c.options.shoulder == ShoulderChoice::Scissors
                                 ? cadgen::ShoulderKind::Scissors
                                 : cadgen::ShoulderKind::Serial;
-
   // The closed skin depends on the scan alone, not on the landmarks: a re-run after an
   // override reads it back (bit-identical) instead of closing the scan again.
-  const fs::path skinFile = c.outDir / ".cache" / "skin.bin";
-  const std::string key = skinKey(c, options.skin);
-  std::optional<cadgen::SkinSurface> skin;
-  if (c.options.useCache) skin = readSkinCache(skinFile, key);
-  const bool skinReused = skin.has_value();
-  if (!skin) {
-    auto scan = c.scanMm();
-    if (!scan) return std::unexpected(scan.error());
-    if (c.progress) c.progress("skin", 0.0);
-    auto built = cadgen::buildSkinSurface(**scan, options.skin);
-    if (!built) return std::unexpected(built.error());
-    if (Status s = writeSkinCache(skinFile, key, *built); !s) return std::unexpected(s.error());
-    skin = std::move(*built);
-  }
-  if (c.progress) c.progress("skin", 1.0);
-
-  // A re-run must not leave parts of an earlier design beside the new ones.
+  options.skinCacheDir = c.outDir / ".cache";
+  options.scanKey = fmt::format("{} {} {}", c.build, c.scanSha256,
+                                c.options.units ? unitName(*c.options.units) : "auto");
   std::error_code ec;
+  if (!c.options.useCache)
+    for (const char* closure : {"auto", "fill", "wrap"})
+      fs::remove(options.skinCacheDir / fmt::format("skin-{}.bin", closure), ec);
+  // A re-run must not leave parts of an earlier design beside the new ones.
   fs::remove_all(c.outDir / kPartsDir, ec);
-  auto set = cadgen::generateParts(*skin, *layout, options.cadgen, c.progress);
+  PartDesignNotes notes;
+  auto set = designAndWriteParts(**scan, *params, c.outDir, options, c.progress, &notes);
   if (!set) return std::unexpected(set.error());
-  if (Status s = writePartSet(c.outDir, *set); !s) return std::unexpected(s.error());
   StageOutput out;
   for (auto it = fs::recursive_directory_iterator(c.outDir / kPartsDir, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
@@ -124,8 +94,10 @@ Result<StageOutput> runPartsStage(StageContext& c) {
     return fail(ErrorCode::PartFailedGate,
                 message + "; parts.json and report.html give every cause");
   }
-  out.note = fmt::format("{} parts, every one through the print gate{}", set->manifest.parts.size(),
-                         skinReused ? " (closed skin read from .cache/skin.bin)" : "");
+  out.note = fmt::format(
+      "{} parts, every one through the print gate; skin: {}{}", set->manifest.parts.size(),
+      set->manifest.skinMethod,
+      notes.skinsRead > 0 && notes.skinsClosed == 0 ? " (read from .cache, not closed again)" : "");
   return out;
 }
 

@@ -2,31 +2,127 @@
 #include "exofit/pipeline/part_design.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <system_error>
 
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/parts_json.h"
 #include "exofit/io/threemf_assembly.h"
+#include "exofit/pipeline/stage_cache.h"
+#include "skin_cache.h"
 
 namespace exofit::pipeline {
 
 namespace fs = std::filesystem;
 
-Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
-                                    const PartDesignOptions& o, const ProgressCallback& progress) {
+namespace {
+
+std::string closureName(cadgen::SkinClosure c) {
+  switch (c) {
+    case cadgen::SkinClosure::FillHoles:
+      return "fill";
+    case cadgen::SkinClosure::AlphaWrap:
+      return "wrap";
+    case cadgen::SkinClosure::Auto:
+      break;
+  }
+  return "auto";
+}
+
+// The skin's cache key: the scan and every closure option.
+std::string skinKey(const std::string& scanKey, const cadgen::SkinSurfaceOptions& o) {
+  StageKey key("skin");
+  key.add("scan", scanKey).add("closure", closureName(o.closure));
+  key.add("fair_rim_max_mm", fmt::format("{}", o.fairRimMaxMm));
+  key.add("repair_crossings", o.repairCrossings ? "yes" : "no");
+  key.add("alpha_radius_mm", fmt::format("{}", o.alphaRadiusMm));
+  key.add("wrap_offset_mm", fmt::format("{}", o.wrapOffsetMm));
+  key.add("min_piece_area_fraction", fmt::format("{}", o.minPieceAreaFraction));
+  key.add("deviation_samples", fmt::format("{}", o.deviationSamples));
+  return key.digest();
+}
+
+// The closed skin: read back from the cache when it holds this scan and these options, else
+// made and stored.
+Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSurfaceOptions& so,
+                                       const PartDesignOptions& o, const ProgressCallback& progress,
+                                       PartDesignNotes& notes) {
+  const bool cached = !o.skinCacheDir.empty();
+  const fs::path file = o.skinCacheDir / fmt::format("skin-{}.bin", closureName(so.closure));
+  const std::string key = cached ? skinKey(o.scanKey, so) : std::string{};
+  if (cached)
+    if (std::optional<cadgen::SkinSurface> skin = detail::readSkinCache(file, key)) {
+      ++notes.skinsRead;
+      return std::move(*skin);
+    }
   if (progress) progress("skin", 0.0);
-  Result<cadgen::SkinSurface> skin = cadgen::buildSkinSurface(scanMm, o.skin);
-  if (!skin) return std::unexpected(skin.error());
+  Result<cadgen::SkinSurface> skin = cadgen::buildSkinSurface(scanMm, so);
+  if (!skin) return skin;
+  ++notes.skinsClosed;
+  if (cached)
+    if (Status s = detail::writeSkinCache(file, key, *skin); !s) return std::unexpected(s.error());
   if (progress) progress("skin", 1.0);
-  return cadgen::generateParts(*skin, layout, o.cadgen, progress);
+  return skin;
+}
+
+std::string failedNames(const PartsManifest& m) {
+  std::vector<std::string> names;
+  for (const std::string& f : m.failures) {
+    std::string name = f.substr(0, f.find(':'));
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+}  // namespace
+
+Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
+                                    const PartDesignOptions& o, const ProgressCallback& progress,
+                                    PartDesignNotes* notesOut) {
+  PartDesignNotes notes;
+  Result<cadgen::SkinSurface> skin = closedSkin(scanMm, o.skin, o, progress, notes);
+  if (!skin) return std::unexpected(skin.error());
+  Result<cadgen::PartSet> set = cadgen::generateParts(*skin, layout, o.cadgen, progress);
+  // A filled scan is the scan itself wherever it had skin and is closed in seconds; the wrap
+  // takes about a minute but rounds every crease and lid below its 2.5 mm radius. Where the
+  // filled scan leaves a part failing (a patch's crease under a band), the whole set is built
+  // again on the wrap, so that every part of the set sits on the same skin.
+  const bool filled = skin->report().method.starts_with("holes filled");
+  if (set && o.skin.closure == cadgen::SkinClosure::Auto && filled &&
+      !allPartsPassed(set->manifest)) {
+    cadgen::SkinSurfaceOptions wrapOptions = o.skin;
+    wrapOptions.closure = cadgen::SkinClosure::AlphaWrap;
+    Result<cadgen::SkinSurface> wrapped = closedSkin(scanMm, wrapOptions, o, progress, notes);
+    if (!wrapped) return std::unexpected(wrapped.error());
+    Result<cadgen::PartSet> again = cadgen::generateParts(*wrapped, layout, o.cadgen, progress);
+    if (!again) return std::unexpected(again.error());
+    const std::string onFilled =
+        fmt::format("on the filled scan ({}) {} part{} failed ({})", skin->report().method,
+                    set->manifest.failures.size(), set->manifest.failures.size() == 1 ? "" : "s",
+                    failedNames(set->manifest));
+    if (again->manifest.failures.size() <= set->manifest.failures.size()) {
+      again->manifest.skinMethod += "; " + onFilled + ", so every part was built on the wrap";
+      notes.fallback = again->manifest.skinMethod;
+      set = std::move(again);
+    } else {
+      set->manifest.skinMethod +=
+          fmt::format("; kept: {}, and on the {} more failed ({})", onFilled,
+                      again->manifest.skinMethod, failedNames(again->manifest));
+      notes.fallback = set->manifest.skinMethod;
+    }
+  }
+  if (notesOut) *notesOut = notes;
+  return set;
 }
 
 Result<cadgen::PartSet> designParts(const Mesh& scanMm, const SubjectParameters& parameters,
-                                    const PartDesignOptions& o, const ProgressCallback& progress) {
+                                    const PartDesignOptions& o, const ProgressCallback& progress,
+                                    PartDesignNotes* notes) {
   Result<cadgen::PartLayout> layout = cadgen::layoutFromParameters(parameters);
   if (!layout) return std::unexpected(layout.error());
-  return designParts(scanMm, *layout, o, progress);
+  return designParts(scanMm, *layout, o, progress, notes);
 }
 
 bool allPartsPassed(const PartsManifest& m) {
@@ -75,8 +171,9 @@ Status writePartSet(const fs::path& dir, cadgen::PartSet& set) {
 
 Result<cadgen::PartSet> designAndWriteParts(const Mesh& scanMm, const SubjectParameters& parameters,
                                             const fs::path& dir, const PartDesignOptions& o,
-                                            const ProgressCallback& progress) {
-  Result<cadgen::PartSet> set = designParts(scanMm, parameters, o, progress);
+                                            const ProgressCallback& progress,
+                                            PartDesignNotes* notes) {
+  Result<cadgen::PartSet> set = designParts(scanMm, parameters, o, progress, notes);
   if (!set) return set;
   if (Status s = writePartSet(dir, *set); !s) return std::unexpected(s.error());
   return set;

@@ -26,6 +26,7 @@ static_assert(std::endian::native == std::endian::little,
 json reportJson(const cadgen::SkinReport& r) {
   return {{"method", r.method},
           {"holes_filled", r.holesFilled},
+          {"crossings_repaired", r.crossingsRepaired},
           {"filled_rim_mm", r.filledRimMm},
           {"pieces_dropped", r.piecesDropped},
           {"faces", r.faces},
@@ -37,6 +38,7 @@ cadgen::SkinReport reportFrom(const json& j) {
   cadgen::SkinReport r;
   r.method = j.at("method").get<std::string>();
   r.holesFilled = j.at("holes_filled").get<int>();
+  r.crossingsRepaired = j.at("crossings_repaired").get<int>();
   r.filledRimMm = j.at("filled_rim_mm").get<double>();
   r.piecesDropped = j.at("pieces_dropped").get<int>();
   r.faces = j.at("faces").get<long long>();

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The closed skin of a design run, kept between runs (internal to pipeline). Closing a scan
-// costs most of the parts stage (the alpha wrap: 49 s of 81 s on subject_a) and depends only
-// on the scan and the closure options, not on the landmarks; a re-run after a landmark
-// override reads it back instead. The file is `DIR/.cache/skin.bin` (docs/formats.md): a text
-// header with the key, the counts, the SkinReport and the payload's SHA-256, then the vertices
-// as little-endian float64 and the faces as int32, so the skin read back is bit-identical.
+// The closed skins of a design run, kept between runs (internal to pipeline). Closing a scan
+// can cost most of the parts stage (the alpha wrap: 49 s on subject_a) and depends only on the
+// scan and the closure options, not on the landmarks; a re-run after a landmark override reads
+// it back instead. Files `DIR/.cache/skin-CLOSURE.bin` (docs/formats.md): a text header with
+// the key, the counts, the SkinReport and the payload's SHA-256, then the vertices as
+// little-endian float64 and the faces as int32, so the skin read back is bit-identical.
 #pragma once
 
 #include <filesystem>

@@ -6,6 +6,7 @@ exofit_test(cadgen
     part_gate_test.cpp
     part_layout_test.cpp
     scissors_mechanism_test.cpp
+    skin_surface_test.cpp
     ../support/test_meshes.cpp
   DEPS exofit::cadgen)
 # Whole parts (skin closure, level-set shells, CGAL gate on 10⁵-face meshes, mesh interference):

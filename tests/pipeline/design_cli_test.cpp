@@ -213,7 +213,7 @@ TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
 }
 
 // The closed skin depends on the scan only: a re-run after an override reads it back from
-// .cache/skin.bin, and the parts built on it are the bytes a run that closes the scan afresh
+// .cache/skin-auto.bin, and the parts built on it are the bytes a run that closes the scan afresh
 // (--no-cache, another folder) writes.
 TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   const auto scans = samples();
@@ -223,8 +223,8 @@ TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   test::CliResult r;
   const json first = runDesign({scans[0].string(), "--out", out}, &r);
   ASSERT_TRUE(designedThrough(first, r.exitCode)) << r.err;
-  ASSERT_TRUE(fs::is_regular_file(dir / "out" / ".cache" / "skin.bin"));
-  const auto skinWritten = fs::last_write_time(dir / "out" / ".cache" / "skin.bin");
+  ASSERT_TRUE(fs::is_regular_file(dir / "out" / ".cache" / "skin-auto.bin"));
+  const auto skinWritten = fs::last_write_time(dir / "out" / ".cache" / "skin-auto.bin");
   const auto before = io::readLandmarks(dir / "out" / "landmarks.json");
   ASSERT_TRUE(before);
   const Eigen::Vector3d p8 = before->result.landmarks.at(LandmarkId::P8).positionMm;
@@ -245,10 +245,10 @@ TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   for (const json& stage : rerun["stages"])
     if (stage["stage"] == "parts") partsNote = stage.value("note", "");
   if (r.exitCode == 0) {
-    EXPECT_NE(partsNote.find("closed skin read from"), std::string::npos) << partsNote;
+    EXPECT_NE(partsNote.find("read from .cache"), std::string::npos) << partsNote;
   }
   // Read, not rewritten (a write replaces the file).
-  EXPECT_EQ(fs::last_write_time(dir / "out" / ".cache" / "skin.bin"), skinWritten);
+  EXPECT_EQ(fs::last_write_time(dir / "out" / ".cache" / "skin-auto.bin"), skinWritten);
 
   args = {scans[0].string(), "--out", fresh, "--no-cache"};
   args.insert(args.end(), withOverride.begin(), withOverride.end());

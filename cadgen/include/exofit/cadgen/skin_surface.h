@@ -20,7 +20,7 @@ namespace exofit::cadgen {
 
 // How the scan is closed.
 enum class SkinClosure {
-  Auto,       // keep a closed scan; else fill holes; alpha-wrap when filling gives no valid solid
+  Auto,       // keep a closed scan; else fill holes (and repair crossings); else alpha-wrap
   FillHoles,  // fill every hole; fail when the result is not a valid solid
   AlphaWrap,  // always wrap
 };
@@ -28,6 +28,10 @@ enum class SkinClosure {
 struct SkinSurfaceOptions {
   SkinClosure closure = SkinClosure::Auto;
   double fairRimMaxMm = 400.0;          // holes with a longer rim are filled refined but not faired
+  // After filling, faces that cross each other (the scan's own crossings, a fill through the
+  // skin beside it) are removed and refilled locally (CGAL's remove_self_intersections) before
+  // the result is judged; without this every simulated sample went to the wrap.
+  bool repairCrossings = true;
   double alphaRadiusMm = 2.5;           // alpha wrap: radius of the carving ball (not squared)
   double wrapOffsetMm = 0.1;            // alpha wrap: how far outside the scan the wrap stays
   double minPieceAreaFraction = 0.01;   // drop scan pieces with less area than this × the largest
@@ -38,6 +42,7 @@ struct SkinSurfaceOptions {
 struct SkinReport {
   std::string method = {};  // "closed scan", "holes filled", "alpha wrap"
   int holesFilled = 0;
+  int crossingsRepaired = 0;  // pairs of crossing faces removed and refilled after the filling
   double filledRimMm = 0.0;  // total rim length of the filled holes
   int piecesDropped = 0;     // small disconnected scan pieces removed
   long long faces = 0;

@@ -17,20 +17,40 @@ namespace exofit::pipeline {
 struct PartDesignOptions {
   cadgen::SkinSurfaceOptions skin = {};  // how the scan is closed into a skin (fill or wrap)
   cadgen::CadgenOptions cadgen = {};     // g, w, voxel, bearing, material, shoulder kind, sizes
+  // When set, each closed skin is kept in this folder between runs (exofit design: DIR/.cache)
+  // under a key made of `scanKey` (what the scan is: its digest, unit, the exofit build) and
+  // the closure options, and read back bit-identical when the key matches.
+  std::filesystem::path skinCacheDir = {};
+  std::string scanKey = {};
+};
+
+// What designParts did on the way (for the log and the stage's note).
+struct PartDesignNotes {
+  int skinsRead = 0;    // closed skins read back from skinCacheDir
+  int skinsClosed = 0;  // closed skins made from the scan
+  // Non-empty when the parts were built twice: on the filled scan, where some failed, then on
+  // the alpha wrap; says which set was kept and why.
+  std::string fallback = {};
 };
 
 // Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
 // and fit-checks every part where `layout` puts it. Parts that fail keep their report and are
-// listed in manifest.failures. Errors: those of buildSkinSurface and generateParts.
+// listed in manifest.failures. With the Auto closure, a skin made by filling the scan's holes
+// that leaves any part failing its gate or fit is replaced by the alpha wrap and every part is
+// built again on it (one skin for the whole set, so the parts still meet); the set with fewer
+// failures is kept and manifest.skinMethod says so (docs/cadgen.md, "The skin").
+// Errors: those of buildSkinSurface and generateParts.
 Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
                                     const PartDesignOptions& options = {},
-                                    const ProgressCallback& progress = {});
+                                    const ProgressCallback& progress = {},
+                                    PartDesignNotes* notes = nullptr);
 
 // The same from params.json's parameters (cadgen::layoutFromParameters). Errors: as above and
 // InvalidParameters from the layout.
 Result<cadgen::PartSet> designParts(const Mesh& scanMm, const SubjectParameters& parameters,
                                     const PartDesignOptions& options = {},
-                                    const ProgressCallback& progress = {});
+                                    const ProgressCallback& progress = {},
+                                    PartDesignNotes* notes = nullptr);
 
 // Writes `set` under `dir` (created if missing): parts/NAME.stl (binary, mm) for every part
 // that passed its gate, parts/NAME_gap.ply gap maps, assembly.3mf (every written part in place,
@@ -46,6 +66,7 @@ bool allPartsPassed(const PartsManifest& manifest);
 Result<cadgen::PartSet> designAndWriteParts(const Mesh& scanMm, const SubjectParameters& parameters,
                                             const std::filesystem::path& dir,
                                             const PartDesignOptions& options = {},
-                                            const ProgressCallback& progress = {});
+                                            const ProgressCallback& progress = {},
+                                            PartDesignNotes* notes = nullptr);
 
 }  // namespace exofit::pipeline

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// How a scan is closed into a skin: a filled scan keeps the scan's own surface, crossings are
+// repaired locally, and the wrap is given the filled scan, never the open one.
+#include "exofit/cadgen/skin_surface.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "test_meshes.h"
+
+namespace exofit::cadgen {
+namespace {
+
+constexpr double kRadius = 30.0;
+
+// A sphere scan with its top cap missing (a crop edge): faces with a vertex above z = 24 go.
+Mesh openSphere() {
+  const Mesh sphere = test::uvSphere(kRadius, 36, 72);
+  Mesh open = sphere;
+  Eigen::Index kept = 0;
+  for (Eigen::Index f = 0; f < sphere.faceCount(); ++f) {
+    bool high = false;
+    for (int k = 0; k < 3; ++k) high |= sphere.vertices(sphere.faces(f, k), 2) > 24.0;
+    if (!high) open.faces.row(kept++) = sphere.faces.row(f);
+  }
+  open.faces.conservativeResize(kept, 3);
+  return removeUnreferencedVertices(open);
+}
+
+// The same open scan with a fold: one vertex near the equator pulled sideways over two of its
+// neighbours, so its fan crosses the faces beside it, as overlapping views of a scanner do.
+Mesh foldedOpenSphere() {
+  Mesh m = openSphere();
+  Eigen::Index best = 0;
+  for (Eigen::Index v = 0; v < m.vertexCount(); ++v)
+    if (std::abs(m.vertices(v, 2)) < std::abs(m.vertices(best, 2)) && m.vertices(v, 0) > 0)
+      best = v;
+  const Eigen::Vector3d p = m.vertices.row(best);
+  const Eigen::Vector3d tangent = Eigen::Vector3d::UnitZ().cross(p).normalized();
+  m.vertices.row(best) = (p + 2.5 * (2 * std::numbers::pi * kRadius / 72) * tangent).transpose();
+  return m;
+}
+
+double volumeOf(const SkinSurface& skin) { return signedVolume(skin.mesh()); }
+const double kSphereVolume = 4.0 / 3.0 * std::numbers::pi * std::pow(kRadius, 3);
+
+TEST(SkinSurface, AFilledScanIsTheScanItself) {
+  const Mesh scan = openSphere();
+  const Result<SkinSurface> skin = buildSkinSurface(scan);
+  ASSERT_TRUE(skin) << skin.error().message;
+  EXPECT_EQ(skin->report().method, "holes filled");
+  EXPECT_EQ(skin->report().holesFilled, 1);
+  EXPECT_EQ(skin->report().deviationMaxMm, 0.0) << "every scan vertex is on the skin";
+  // The fill closes the cap: the volume is the sphere's less a little of the cap's bulge.
+  EXPECT_GT(volumeOf(*skin), 0.97 * kSphereVolume);
+  EXPECT_LT(volumeOf(*skin), 1.0 * kSphereVolume);
+}
+
+TEST(SkinSurface, CrossingFacesAreRepairedLocallyInsteadOfWrappingTheScan) {
+  const Mesh scan = foldedOpenSphere();
+  const Result<SkinSurface> skin = buildSkinSurface(scan);
+  ASSERT_TRUE(skin) << skin.error().message;
+  EXPECT_GT(skin->report().crossingsRepaired, 0);
+  EXPECT_TRUE(skin->report().method.starts_with("holes filled, ")) << skin->report().method;
+  EXPECT_NE(skin->report().method.find("crossing face pair"), std::string::npos);
+  // Away from the fold the skin is still the scan: 95 % of the scan's vertices lie on it.
+  EXPECT_LT(skin->report().deviationP95Mm, 1e-9);
+  EXPECT_NEAR(volumeOf(*skin), volumeOf(*buildSkinSurface(openSphere())), 0.01 * kSphereVolume);
+
+  // Without the repair the same scan goes to the wrap.
+  SkinSurfaceOptions noRepair;
+  noRepair.repairCrossings = false;
+  const Result<SkinSurface> wrapped = buildSkinSurface(scan, noRepair);
+  ASSERT_TRUE(wrapped) << wrapped.error().message;
+  EXPECT_TRUE(wrapped->report().method.starts_with("alpha wrap")) << wrapped->report().method;
+
+  // And --skin fill refuses it rather than keep a crossing surface.
+  SkinSurfaceOptions fillOnly = noRepair;
+  fillOnly.closure = SkinClosure::FillHoles;
+  const Result<SkinSurface> refused = buildSkinSurface(scan, fillOnly);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("self-intersecting"), std::string::npos);
+}
+
+TEST(SkinSurface, TheWrapOfAnOpenScanIsASolidNotASheet) {
+  // Wrapping the open scan itself let the ball through the hole, and the skin was a thin
+  // sheet round both sides of the scan (volume near zero, every part then failed).
+  SkinSurfaceOptions wrap;
+  wrap.closure = SkinClosure::AlphaWrap;
+  wrap.alphaRadiusMm = 4.0;  // the wrap is slow; a coarser ball shows the same
+  const Result<SkinSurface> skin = buildSkinSurface(openSphere(), wrap);
+  ASSERT_TRUE(skin) << skin.error().message;
+  EXPECT_TRUE(skin->report().method.starts_with("alpha wrap"));
+  EXPECT_EQ(skin->report().holesFilled, 1);
+  EXPECT_GT(volumeOf(*skin), 0.97 * kSphereVolume);
+  EXPECT_LT(volumeOf(*skin), 1.03 * kSphereVolume);
+  EXPECT_LT(skin->signedDistanceMm(Eigen::Vector3d::Zero()), -25.0) << "the centre is inside";
+}
+
+}  // namespace
+}  // namespace exofit::cadgen
