@@ -47,6 +47,9 @@ PY
   "$exofit" design "$scan" --out "$work/$name" --override "$work/$name.override.json" --json \
     --quiet > "$work/$name.override.run.json" || true
   row "$name, after moving P8" "$work/$name.override.run.json"
+  "$exofit" design "$scan" --out "$work/$name.ff" --skin fill-first --json --quiet \
+    > "$work/$name.ff.json" || true
+  row "$name, first run, --skin fill-first" "$work/$name.ff.json"
 done
 large=${2:-}
 if [[ -z "$large" ]]; then

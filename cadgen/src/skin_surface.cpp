@@ -252,7 +252,8 @@ Result<SkinSurface> buildSkinSurface(const Mesh& scan, const SkinSurfaceOptions&
   bool valid = false;
   if (o.closure != SkinClosure::AlphaWrap) {
     valid = isValidSolid(sm);
-    if (!valid && CGAL::is_closed(sm) && o.repairCrossings) {
+    const bool repair = o.closure == SkinClosure::FillFirst || o.closure == SkinClosure::FillHoles;
+    if (!valid && CGAL::is_closed(sm) && repair) {
       // A scan crosses itself in a few places (overlapping views), and a filled crop edge can
       // pass through the skin beside it; both are local. CGAL removes the crossing faces and
       // refills them by patches, so everywhere else the skin stays the scan itself.

@@ -68,9 +68,10 @@ int runCadgen(const CadgenCliOptions& o) {
   }
 
   pipeline::PartDesignOptions options;
-  options.skin.closure = o.skin == "fill"   ? cadgen::SkinClosure::FillHoles
-                         : o.skin == "wrap" ? cadgen::SkinClosure::AlphaWrap
-                                            : cadgen::SkinClosure::Auto;
+  options.skin.closure = o.skin == "fill"         ? cadgen::SkinClosure::FillHoles
+                         : o.skin == "fill-first" ? cadgen::SkinClosure::FillFirst
+                         : o.skin == "wrap"       ? cadgen::SkinClosure::AlphaWrap
+                                                  : cadgen::SkinClosure::Auto;
   options.cadgen.clearanceMm = o.clearanceMm;
   options.cadgen.thicknessMm = o.thicknessMm;
   options.cadgen.voxelMm = o.voxelMm;
@@ -136,10 +137,14 @@ void addCadgenCommand(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--bearing", o->bearing,
                   "Bearing at J1, J2, J4, J5 (608, 688, 625, MR128, 623, MR105, MR85, MR63) or pin")
       ->default_str("688");
-  cmd->add_option("--skin", o->skin, "How the scan is closed: auto (fill the holes and repair crossing faces; when a part then "
-                  "fails, build every part again on the alpha wrap and keep the better set), fill "
-                  "(holes only) or wrap (fill, then alpha-wrap: about a minute)")
-      ->check(CLI::IsMember({"auto", "fill", "wrap"}))
+  cmd->add_option(
+         "--skin", o->skin,
+         "How the scan is closed: auto (fill the holes; alpha-wrap the filled scan when that "
+         "leaves crossing faces; when a part fails on a filled scan, build every part "
+         "again on the wrap and keep the better set), fill-first (as auto, but repair "
+         "crossing faces before wrapping), fill (fill and repair, else fail) or wrap "
+         "(fill, then alpha-wrap: about a minute)")
+      ->check(CLI::IsMember({"auto", "fill-first", "fill", "wrap"}))
       ->default_str("auto");
   cmd->add_option("--ring-position", o->ringPositionMm,
                   "A3 ring centre from the GH centre along A3, mm (0: mid-arm)")

@@ -24,6 +24,7 @@ struct DesignCommandOptions {
   std::string markerPreset;
   std::string subject;
   std::string shoulder = "serial";
+  std::string skin = "auto";
   long poses = 100000;
   double voxelMm = 1.0;
   bool noCache = false;
@@ -77,6 +78,8 @@ int runDesignCommand(const DesignCommandOptions& o) {
   options.useCache = !o.noCache;
   options.skipParts = o.skipParts;
   options.partVoxelMm = o.voxelMm;
+  options.skin =
+      o.skin == "fill-first" ? pipeline::SkinChoice::FillFirst : pipeline::SkinChoice::Auto;
   options.shoulder = o.shoulder == "scissors" ? pipeline::ShoulderChoice::Scissors
                                               : pipeline::ShoulderChoice::Serial;
 
@@ -173,6 +176,14 @@ void addDesignCommand(CLI::App& app, CommandRunner& runner) {
                   "Shoulder of the parts: serial joint bosses ([PM18]) or the scissors mechanism "
                   "([C19])")
       ->check(CLI::IsMember({"serial", "scissors"}))
+      ->capture_default_str();
+  cmd->add_option("--skin", o->skin,
+                  "How the scan is closed for the parts: auto (fill its holes; the alpha wrap, "
+                  "about 50 s, when that leaves crossing faces) or fill-first (also repair "
+                  "crossing faces, about 1 s, and rebuild every part on the wrap only when one "
+                  "fails: faster when the filled scan holds, slower when it does not; "
+                  "docs/cadgen.md)")
+      ->check(CLI::IsMember({"auto", "fill-first"}))
       ->capture_default_str();
   cmd->add_option("--voxel", o->voxelMm,
                   "Resolution of the skin-fitted parts, mm (finer is slower: 0.5 mm takes about "

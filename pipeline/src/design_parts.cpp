@@ -22,6 +22,7 @@ Result<StageKey> partsKey(StageContext& c) {
     return std::unexpected(s.error());
   key.add("voxel_mm", fmt::format("{}", c.options.partVoxelMm));
   key.add("shoulder", c.options.shoulder == ShoulderChoice::Scissors ? "scissors" : "serial");
+  key.add("skin", c.options.skin == SkinChoice::FillFirst ? "fill-first" : "auto");
   return key;
 }
 
@@ -37,12 +38,14 @@ Result<StageOutput> runPartsStage(StageContext& c) {
                                 : cadgen::ShoulderKind::Serial;
   // The closed skin depends on the scan alone, not on the landmarks: a re-run after an
   // override reads it back (bit-identical) instead of closing the scan again.
+  options.skin.closure = c.options.skin == SkinChoice::FillFirst ? cadgen::SkinClosure::FillFirst
+                                                                 : cadgen::SkinClosure::Auto;
   options.skinCacheDir = c.outDir / ".cache";
   options.scanKey = fmt::format("{} {} {}", c.build, c.scanSha256,
                                 c.options.units ? unitName(*c.options.units) : "auto");
   std::error_code ec;
   if (!c.options.useCache)
-    for (const char* closure : {"auto", "fill", "wrap"})
+    for (const char* closure : {"auto", "fill-first", "fill", "wrap"})
       fs::remove(options.skinCacheDir / fmt::format("skin-{}.bin", closure), ec);
   // A re-run must not leave parts of an earlier design beside the new ones.
   fs::remove_all(c.outDir / kPartsDir, ec);

@@ -23,6 +23,8 @@ std::string closureName(cadgen::SkinClosure c) {
   switch (c) {
     case cadgen::SkinClosure::FillHoles:
       return "fill";
+    case cadgen::SkinClosure::FillFirst:
+      return "fill-first";
     case cadgen::SkinClosure::AlphaWrap:
       return "wrap";
     case cadgen::SkinClosure::Auto:
@@ -36,7 +38,6 @@ std::string skinKey(const std::string& scanKey, const cadgen::SkinSurfaceOptions
   StageKey key("skin");
   key.add("scan", scanKey).add("closure", closureName(o.closure));
   key.add("fair_rim_max_mm", fmt::format("{}", o.fairRimMaxMm));
-  key.add("repair_crossings", o.repairCrossings ? "yes" : "no");
   key.add("alpha_radius_mm", fmt::format("{}", o.alphaRadiusMm));
   key.add("wrap_offset_mm", fmt::format("{}", o.wrapOffsetMm));
   key.add("min_piece_area_fraction", fmt::format("{}", o.minPieceAreaFraction));
@@ -90,8 +91,9 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
   // filled scan leaves a part failing (a patch's crease under a band), the whole set is built
   // again on the wrap, so that every part of the set sits on the same skin.
   const bool filled = skin->report().method.starts_with("holes filled");
-  if (set && o.skin.closure == cadgen::SkinClosure::Auto && filled &&
-      !allPartsPassed(set->manifest)) {
+  const bool mayWrap = o.skin.closure == cadgen::SkinClosure::Auto ||
+                       o.skin.closure == cadgen::SkinClosure::FillFirst;
+  if (set && mayWrap && filled && !allPartsPassed(set->manifest)) {
     cadgen::SkinSurfaceOptions wrapOptions = o.skin;
     wrapOptions.closure = cadgen::SkinClosure::AlphaWrap;
     Result<cadgen::SkinSurface> wrapped = closedSkin(scanMm, wrapOptions, o, progress, notes);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// How a scan is closed into a skin: a filled scan keeps the scan's own surface, crossings are
-// repaired locally, and the wrap is given the filled scan, never the open one.
+// How a scan is closed into a skin: a filled scan keeps the scan's own surface, FillFirst
+// repairs crossings locally, and the wrap is given the filled scan, never the open one.
 #include "exofit/cadgen/skin_surface.h"
 
 #include <gtest/gtest.h>
@@ -57,9 +57,11 @@ TEST(SkinSurface, AFilledScanIsTheScanItself) {
   EXPECT_LT(volumeOf(*skin), 1.0 * kSphereVolume);
 }
 
-TEST(SkinSurface, CrossingFacesAreRepairedLocallyInsteadOfWrappingTheScan) {
+TEST(SkinSurface, FillFirstRepairsCrossingFacesLocallyInsteadOfWrappingTheScan) {
   const Mesh scan = foldedOpenSphere();
-  const Result<SkinSurface> skin = buildSkinSurface(scan);
+  SkinSurfaceOptions fillFirst;
+  fillFirst.closure = SkinClosure::FillFirst;
+  const Result<SkinSurface> skin = buildSkinSurface(scan, fillFirst);
   ASSERT_TRUE(skin) << skin.error().message;
   EXPECT_GT(skin->report().crossingsRepaired, 0);
   EXPECT_TRUE(skin->report().method.starts_with("holes filled, ")) << skin->report().method;
@@ -68,19 +70,18 @@ TEST(SkinSurface, CrossingFacesAreRepairedLocallyInsteadOfWrappingTheScan) {
   EXPECT_LT(skin->report().deviationP95Mm, 1e-9);
   EXPECT_NEAR(volumeOf(*skin), volumeOf(*buildSkinSurface(openSphere())), 0.01 * kSphereVolume);
 
-  // Without the repair the same scan goes to the wrap.
-  SkinSurfaceOptions noRepair;
-  noRepair.repairCrossings = false;
-  const Result<SkinSurface> wrapped = buildSkinSurface(scan, noRepair);
+  // --skin fill repairs the same way.
+  SkinSurfaceOptions fillOnly;
+  fillOnly.closure = SkinClosure::FillHoles;
+  const Result<SkinSurface> filled = buildSkinSurface(scan, fillOnly);
+  ASSERT_TRUE(filled) << filled.error().message;
+  EXPECT_EQ(filled->report().crossingsRepaired, skin->report().crossingsRepaired);
+
+  // Auto does not repair: the same scan goes to the wrap.
+  const Result<SkinSurface> wrapped = buildSkinSurface(scan);
   ASSERT_TRUE(wrapped) << wrapped.error().message;
   EXPECT_TRUE(wrapped->report().method.starts_with("alpha wrap")) << wrapped->report().method;
-
-  // And --skin fill refuses it rather than keep a crossing surface.
-  SkinSurfaceOptions fillOnly = noRepair;
-  fillOnly.closure = SkinClosure::FillHoles;
-  const Result<SkinSurface> refused = buildSkinSurface(scan, fillOnly);
-  ASSERT_FALSE(refused);
-  EXPECT_NE(refused.error().message.find("self-intersecting"), std::string::npos);
+  EXPECT_EQ(wrapped->report().crossingsRepaired, 0);
 }
 
 TEST(SkinSurface, TheWrapOfAnOpenScanIsASolidNotASheet) {

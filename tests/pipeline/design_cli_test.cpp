@@ -268,6 +268,28 @@ TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   EXPECT_GT(compared, 0);
 }
 
+// --skin fill-first: the filled scan with its crossing faces repaired is tried first (the
+// samples' filled scans all cross themselves, so Auto wraps them), and parts.json says so
+// whichever set was kept.
+TEST(DesignCli, FillFirstTriesTheRepairedScanBeforeTheWrap) {
+  const auto scans = samples();
+  ASSERT_FALSE(scans.empty());
+  test::TempDir dir("exofit_design_fill_first");
+  test::CliResult r;
+  const json doc =
+      runDesign({scans[0].string(), "--out", (dir / "out").string(), "--skin", "fill-first"}, &r);
+  ASSERT_TRUE(designedThrough(doc, r.exitCode)) << r.err;
+  const json parts = json::parse(test::readBytes(dir / "out" / "parts.json"));
+  const std::string method = parts["skin"]["method"];
+  EXPECT_NE(method.find("holes filled, "), std::string::npos) << method;
+  EXPECT_NE(method.find("crossing face pairs repaired"), std::string::npos) << method;
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / ".cache" / "skin-fill-first.bin"));
+  // The wrap is made only when a part failed on the filled scan.
+  EXPECT_EQ(fs::exists(dir / "out" / ".cache" / "skin-wrap.bin"),
+            method.find("on the filled scan") != std::string::npos)
+      << method;
+}
+
 TEST(DesignCli, AFailingStageStopsWithItsCodeAndKeepsEarlierOutputs) {
   test::TempDir dir("exofit_design_failure");
   // A closed box is a valid mesh of body size, but not a body: the landmark stage refuses it.

@@ -20,18 +20,16 @@ namespace exofit::cadgen {
 
 // How the scan is closed.
 enum class SkinClosure {
-  Auto,       // keep a closed scan; else fill holes (and repair crossings); else alpha-wrap
-  FillHoles,  // fill every hole; fail when the result is not a valid solid
-  AlphaWrap,  // always wrap
+  Auto,       // keep a closed scan; else fill holes; alpha-wrap when that is no valid solid
+  FillFirst,  // as Auto, but crossing faces left after the filling are repaired before the
+              // wrap is considered (the caller rebuilds on the wrap when parts fail on it)
+  FillHoles,  // fill every hole and repair crossings; fail when that is not a valid solid
+  AlphaWrap,  // fill, then always wrap
 };
 
 struct SkinSurfaceOptions {
   SkinClosure closure = SkinClosure::Auto;
   double fairRimMaxMm = 400.0;          // holes with a longer rim are filled refined but not faired
-  // After filling, faces that cross each other (the scan's own crossings, a fill through the
-  // skin beside it) are removed and refilled locally (CGAL's remove_self_intersections) before
-  // the result is judged; without this every simulated sample went to the wrap.
-  bool repairCrossings = true;
   double alphaRadiusMm = 2.5;           // alpha wrap: radius of the carving ball (not squared)
   double wrapOffsetMm = 0.1;            // alpha wrap: how far outside the scan the wrap stays
   double minPieceAreaFraction = 0.01;   // drop scan pieces with less area than this × the largest

@@ -34,6 +34,12 @@ enum class ShoulderChoice {
   Scissors,  // the spherical scissors mechanism centred on GH ([C19])
 };
 
+// How the scan is closed into a skin for the parts (docs/cadgen.md, "Closed skin").
+enum class SkinChoice {
+  Auto,       // the filled scan when it is a valid solid, else the alpha wrap (about 50 s)
+  FillFirst,  // also repair crossing faces (about 1 s); rebuild on the wrap when a part fails
+};
+
 struct DesignOptions {
   std::filesystem::path scan = {};       // the input scan (never modified)
   std::filesystem::path outDir = {};     // created if missing
@@ -46,6 +52,7 @@ struct DesignOptions {
   long workspacePoses = 100000;          // Sobol poses per workspace sweep (a grid defeats the
                                          // automatic hull radius: docs/workspace.md)
   ShoulderChoice shoulder = ShoulderChoice::Serial;  // shoulder of the parts
+  SkinChoice skin = SkinChoice::Auto;                // how the scan is closed for the parts
   double partVoxelMm = 1.0;  // level-set resolution of the skin-fitted parts (docs/design.md)
   bool skipParts = false;  // stop before the parts stage (landmarks, fit and report only)
   bool useCache = true;                  // false: recompute every stage

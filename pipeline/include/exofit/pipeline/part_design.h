@@ -35,11 +35,11 @@ struct PartDesignNotes {
 
 // Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
 // and fit-checks every part where `layout` puts it. Parts that fail keep their report and are
-// listed in manifest.failures. With the Auto closure, a skin made by filling the scan's holes
-// that leaves any part failing its gate or fit is replaced by the alpha wrap and every part is
-// built again on it (one skin for the whole set, so the parts still meet); the set with fewer
-// failures is kept and manifest.skinMethod says so (docs/cadgen.md, "The skin").
-// Errors: those of buildSkinSurface and generateParts.
+// listed in manifest.failures. With the Auto or FillFirst closure, a skin made by filling the
+// scan's holes that leaves any part failing its gate or fit is replaced by the alpha wrap and
+// every part is built again on it (one skin for the whole set, so the parts still meet); the set
+// with fewer failures is kept and manifest.skinMethod says so (docs/cadgen.md, "The skin"). Errors:
+// those of buildSkinSurface and generateParts.
 Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
                                     const PartDesignOptions& options = {},
                                     const ProgressCallback& progress = {},
