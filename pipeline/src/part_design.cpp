@@ -106,13 +106,11 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
                     failedNames(set->manifest));
     if (again->manifest.failures.size() <= set->manifest.failures.size()) {
       again->manifest.skinMethod += "; " + onFilled + ", so every part was built on the wrap";
-      notes.fallback = again->manifest.skinMethod;
       set = std::move(again);
     } else {
       set->manifest.skinMethod +=
           fmt::format("; kept: {}, and on the {} more failed ({})", onFilled,
                       again->manifest.skinMethod, failedNames(again->manifest));
-      notes.fallback = set->manifest.skinMethod;
     }
   }
   if (notesOut) *notesOut = notes;

@@ -26,11 +26,10 @@ struct PartDesignOptions {
 
 // What designParts did on the way (for the log and the stage's note).
 struct PartDesignNotes {
+  // skinsRead + skinsClosed is 2 when the parts were built twice, on the filled scan and on
+  // the wrap (manifest.skinMethod says which set was kept).
   int skinsRead = 0;    // closed skins read back from skinCacheDir
   int skinsClosed = 0;  // closed skins made from the scan
-  // Non-empty when the parts were built twice: on the filled scan, where some failed, then on
-  // the alpha wrap; says which set was kept and why.
-  std::string fallback = {};
 };
 
 // Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
