@@ -57,9 +57,9 @@ std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std
   const json header = json::parse(bytes->begin() + std::ptrdiff_t(kMagic.size()),
                                   bytes->begin() + std::ptrdiff_t(headerEnd), nullptr,
                                   /*allow_exceptions=*/false);
-  if (header.is_discarded() || !header.is_object() || header.value("key", "") != key)
-    return std::nullopt;
+  if (header.is_discarded() || !header.is_object()) return std::nullopt;
   try {
+    if (header.at("key").get<std::string>() != key) return std::nullopt;
     const long long nv = header.at("vertices").get<long long>();
     const long long nf = header.at("faces").get<long long>();
     const std::string_view payload = std::string_view(*bytes).substr(headerEnd + 1);

@@ -68,6 +68,9 @@ TEST(SkinCache, AnotherKeyOrADamagedFileIsAMiss) {
   writeBytes(file, "exofit-skin-cache 1\n{\"key\":\"key-1\"}\n");
   EXPECT_FALSE(readSkinCache(file, "key-1")) << "a header without counts";
 
+  writeBytes(file, "exofit-skin-cache 1\n{\"key\":17}\n");
+  EXPECT_FALSE(readSkinCache(file, "key-1")) << "a key that is not a string";
+
   writeBytes(file, "not a cache at all");
   EXPECT_FALSE(readSkinCache(file, "key-1"));
 
