@@ -44,9 +44,12 @@ Result<StageOutput> runPartsStage(StageContext& c) {
   options.scanKey = fmt::format("{} {} {}", c.build, c.scanSha256,
                                 c.options.units ? unitName(*c.options.units) : "auto");
   std::error_code ec;
-  if (!c.options.useCache)
-    for (const char* closure : {"auto", "fill-first", "fill", "wrap"})
-      fs::remove(options.skinCacheDir / fmt::format("skin-{}.bin", closure), ec);
+  if (!c.options.useCache)  // every closed skin kept so far (designParts names them skin-*.bin)
+    for (auto it = fs::directory_iterator(options.skinCacheDir, ec);
+         !ec && it != fs::directory_iterator(); it.increment(ec))
+      if (const std::string name = it->path().filename().string();
+          name.starts_with("skin-") && name.ends_with(".bin"))
+        fs::remove(it->path(), ec);
   // A re-run must not leave parts of an earlier design beside the new ones.
   fs::remove_all(c.outDir / kPartsDir, ec);
   PartDesignNotes notes;

@@ -85,12 +85,11 @@ std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std
 Status writeSkinCache(const fs::path& path, const std::string& key,
                       const cadgen::SkinSurface& skin) {
   const Mesh& mesh = skin.mesh();
-  std::string payload(std::size_t(mesh.vertexCount()) * 3 * sizeof(double) +
-                          std::size_t(mesh.faceCount()) * 3 * sizeof(int),
-                      '\0');
   const std::size_t vertexBytes = std::size_t(mesh.vertexCount()) * 3 * sizeof(double);
+  const std::size_t faceBytes = std::size_t(mesh.faceCount()) * 3 * sizeof(int);
+  std::string payload(vertexBytes + faceBytes, '\0');
   std::memcpy(payload.data(), mesh.vertices.data(), vertexBytes);
-  std::memcpy(payload.data() + vertexBytes, mesh.faces.data(), payload.size() - vertexBytes);
+  std::memcpy(payload.data() + vertexBytes, mesh.faces.data(), faceBytes);
   const json header = {{"key", key},
                        {"vertices", mesh.vertexCount()},
                        {"faces", mesh.faceCount()},
