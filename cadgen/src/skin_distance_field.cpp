@@ -1,11 +1,121 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include <tbb/concurrent_unordered_map.h>
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "exofit/cadgen/skin_surface.h"
 
 namespace exofit::cadgen {
+
+namespace {
+
+constexpr int kEdge = SkinNodeStore::kBlockEdge;
+constexpr float kNotComputed = std::numeric_limits<float>::quiet_NaN();
+
+struct BlockKey {
+  std::uint64_t spacingBits;  // the spacing's double, bit for bit
+  std::int32_t i, j, k;
+  bool operator==(const BlockKey&) const = default;
+};
+
+struct BlockKeyHash {
+  std::size_t operator()(const BlockKey& b) const {
+    std::uint64_t h = b.spacingBits * 0x9E3779B97F4A7C15ull;
+    for (std::int32_t v : {b.i, b.j, b.k})
+      h = (h ^ std::uint32_t(v)) * 0x100000001B3ull + (h >> 29);
+    return std::size_t(h);
+  }
+};
+
+struct AtomicBlock {
+  std::array<std::atomic<float>, kEdge * kEdge * kEdge> values;
+  AtomicBlock() {
+    for (std::atomic<float>& v : values) v.store(kNotComputed, std::memory_order_relaxed);
+  }
+};
+
+long long floorDiv(long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// The block holding node (i, j, k) and the node's slot in it.
+std::pair<BlockKey, int> locate(double spacing, long long i, long long j, long long k) {
+  const long long bi = floorDiv(i, kEdge), bj = floorDiv(j, kEdge), bk = floorDiv(k, kEdge);
+  const int slot = int(((i - bi * kEdge) * kEdge + (j - bj * kEdge)) * kEdge + (k - bk * kEdge));
+  return {BlockKey{std::bit_cast<std::uint64_t>(spacing), std::int32_t(bi), std::int32_t(bj),
+                   std::int32_t(bk)},
+          slot};
+}
+
+}  // namespace
+
+struct SkinNodeStore::Impl {
+  tbb::concurrent_unordered_map<BlockKey, std::unique_ptr<AtomicBlock>, BlockKeyHash> blocks;
+
+  AtomicBlock& blockAt(const BlockKey& key) {
+    if (auto it = blocks.find(key); it != blocks.end()) return *it->second;
+    // Two threads may both get here; emplace keeps the first block and discards the other.
+    return *blocks.emplace(key, std::make_unique<AtomicBlock>()).first->second;
+  }
+};
+
+SkinNodeStore::SkinNodeStore() : impl_(std::make_unique<Impl>()) {}
+SkinNodeStore::~SkinNodeStore() = default;
+
+std::optional<float> SkinNodeStore::find(double spacingMm, long long i, long long j,
+                                         long long k) const {
+  const auto [key, slot] = locate(spacingMm, i, j, k);
+  const auto it = impl_->blocks.find(key);
+  if (it == impl_->blocks.end()) return std::nullopt;
+  const float v = it->second->values[std::size_t(slot)].load(std::memory_order_relaxed);
+  if (std::isnan(v)) return std::nullopt;
+  return v;
+}
+
+void SkinNodeStore::store(double spacingMm, long long i, long long j, long long k, float value) {
+  if (std::isnan(value)) return;
+  const auto [key, slot] = locate(spacingMm, i, j, k);
+  impl_->blockAt(key).values[std::size_t(slot)].store(value, std::memory_order_relaxed);
+  stored_.fetch_add(1, std::memory_order_relaxed);
+}
+
+std::vector<SkinNodeStore::Block> SkinNodeStore::snapshot() const {
+  std::vector<Block> out;
+  out.reserve(impl_->blocks.size());
+  for (const auto& [key, block] : impl_->blocks) {
+    Block b;
+    b.spacingMm = std::bit_cast<double>(key.spacingBits);
+    b.index = {key.i, key.j, key.k};
+    for (std::size_t s = 0; s < b.values.size(); ++s)
+      b.values[s] = block->values[s].load(std::memory_order_relaxed);
+    out.push_back(b);
+  }
+  std::sort(out.begin(), out.end(), [](const Block& a, const Block& b) {
+    return std::tie(a.spacingMm, a.index) < std::tie(b.spacingMm, b.index);
+  });
+  return out;
+}
+
+void SkinNodeStore::restore(const std::vector<Block>& blocks) {
+  for (const Block& b : blocks) {
+    if (!(b.spacingMm > 0.0) || !std::isfinite(b.spacingMm)) continue;
+    AtomicBlock& block = impl_->blockAt(
+        BlockKey{std::bit_cast<std::uint64_t>(b.spacingMm), b.index[0], b.index[1], b.index[2]});
+    for (std::size_t s = 0; s < b.values.size(); ++s)
+      if (!std::isnan(b.values[s]) && std::isnan(block.values[s].load(std::memory_order_relaxed)))
+        block.values[s].store(b.values[s], std::memory_order_relaxed);
+  }
+}
+
+long long SkinNodeStore::nodeCount() const {
+  long long n = 0;
+  for (const auto& [key, block] : impl_->blocks)
+    for (const std::atomic<float>& v : block->values)
+      n += !std::isnan(v.load(std::memory_order_relaxed));
+  return n;
+}
 
 SkinDistanceField::SkinDistanceField(const SkinSurface& skin, const Eigen::AlignedBox3d& boxMm,
                                      double spacingMm, double smoothingMm)
@@ -15,12 +125,18 @@ SkinDistanceField::SkinDistanceField(const SkinSurface& skin, const Eigen::Align
   // A box too large for the lattice at this spacing gets a coarser one (memory ≤ 256 MB).
   while ((boxMm.sizes() / spacing_).array().ceil().prod() > 64e6) spacing_ *= 1.25;
   spacingMm = spacing_;
-  const Eigen::Vector3d lo = (boxMm.min() / spacingMm).array().floor() * spacingMm;
-  const Eigen::Vector3d hi = (boxMm.max() / spacingMm).array().ceil() * spacingMm;
-  origin_ = lo;
-  nx_ = std::llround((hi.x() - lo.x()) / spacingMm) + 1;
-  ny_ = std::llround((hi.y() - lo.y()) / spacingMm) + 1;
-  nz_ = std::llround((hi.z() - lo.z()) / spacingMm) + 1;
+  // Node (i, j, k) of this lattice is node first_ + (i, j, k) of the skin's global lattice at
+  // this spacing, at spacing × that global index: the same point, to the bit, in every part's
+  // field, so the skin's node store serves them all.
+  std::array<long long, 3> last{};
+  for (int a = 0; a < 3; ++a) {
+    first_[std::size_t(a)] = static_cast<long long>(std::floor(boxMm.min()[a] / spacingMm));
+    last[std::size_t(a)] = static_cast<long long>(std::ceil(boxMm.max()[a] / spacingMm));
+  }
+  origin_ = spacingMm * Eigen::Vector3d(double(first_[0]), double(first_[1]), double(first_[2]));
+  nx_ = last[0] - first_[0] + 1;
+  ny_ = last[1] - first_[1] + 1;
+  nz_ = last[2] - first_[2] + 1;
   const long long n = nx_ * ny_ * nz_;
   values_ = std::make_unique<std::atomic<float>[]>(static_cast<std::size_t>(n));
   for (long long i = 0; i < n; ++i)
@@ -43,9 +159,16 @@ double SkinDistanceField::node(long long i, long long j, long long k) const {
   std::atomic<float>& slot = values_[std::size_t((i * ny_ + j) * nz_ + k)];
   float v = slot.load(std::memory_order_relaxed);
   if (std::isnan(v)) {
-    queries_.fetch_add(1, std::memory_order_relaxed);
-    v = float(skin_.signedDistanceMm(origin_ +
-                                     spacing_ * Eigen::Vector3d(double(i), double(j), double(k))));
+    const long long gi = first_[0] + i, gj = first_[1] + j, gk = first_[2] + k;
+    SkinNodeStore& store = skin_.nodes();
+    if (const std::optional<float> stored = store.find(spacing_, gi, gj, gk)) {
+      v = *stored;
+    } else {
+      queries_.fetch_add(1, std::memory_order_relaxed);
+      v = float(
+          skin_.signedDistanceMm(spacing_ * Eigen::Vector3d(double(gi), double(gj), double(gk))));
+      store.store(spacing_, gi, gj, gk, v);
+    }
     slot.store(v, std::memory_order_relaxed);
   }
   return v;

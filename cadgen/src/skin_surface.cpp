@@ -130,6 +130,7 @@ struct SkinSurface::Impl {
   std::vector<Eigen::Vector3d> faceNormal, vertexNormal;
   std::unordered_map<std::uint64_t, Eigen::Vector3d> edgeNormal;
   SkinReport report;
+  std::unique_ptr<SkinNodeStore> nodes = std::make_unique<SkinNodeStore>();
 
   void build() {
     const std::size_t nf = static_cast<std::size_t>(mesh.faceCount());
@@ -221,6 +222,7 @@ std::optional<double> SkinSurface::rayHitMm(const Eigen::Vector3d& origin,
 
 const Mesh& SkinSurface::mesh() const { return impl_->mesh; }
 const SkinReport& SkinSurface::report() const { return impl_->report; }
+SkinNodeStore& SkinSurface::nodes() const { return *impl_->nodes; }
 
 Result<SkinSurface> buildSkinSurface(const Mesh& scan, const SkinSurfaceOptions& o) {
   if (scan.faceCount() < 4)

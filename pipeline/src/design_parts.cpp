@@ -101,9 +101,11 @@ Result<StageOutput> runPartsStage(StageContext& c) {
                 message + "; parts.json and report.html give every cause");
   }
   out.note = fmt::format(
-      "{} parts, every one through the print gate; skin: {}{}", set->manifest.parts.size(),
-      set->manifest.skinMethod,
-      notes.skinsRead > 0 && notes.skinsClosed == 0 ? " (read from .cache, not closed again)" : "");
+      "{} parts, every one through the print gate; skin: {}{}; skin distances at {} lattice "
+      "nodes read from .cache, {} computed",
+      set->manifest.parts.size(), set->manifest.skinMethod,
+      notes.skinsRead > 0 && notes.skinsClosed == 0 ? " (read from .cache, not closed again)" : "",
+      notes.nodesRead, notes.nodesComputed);
   return out;
 }
 

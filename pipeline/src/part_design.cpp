@@ -45,8 +45,12 @@ std::string skinKey(const std::string& scanKey, const cadgen::SkinSurfaceOptions
   return key.digest();
 }
 
+fs::path nodesFile(const PartDesignOptions& o, const cadgen::SkinSurfaceOptions& so) {
+  return o.skinCacheDir / fmt::format("skin-{}.nodes.bin", closureName(so.closure));
+}
+
 // The closed skin: read back from the cache when it holds this scan and these options, else
-// made and stored.
+// made and stored; with the skin distances at lattice nodes that earlier runs' parts needed.
 Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSurfaceOptions& so,
                                        const PartDesignOptions& o, const ProgressCallback& progress,
                                        PartDesignNotes& notes) {
@@ -56,6 +60,7 @@ Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSur
   if (cached)
     if (std::optional<cadgen::SkinSurface> skin = detail::readSkinCache(file, key)) {
       ++notes.skinsRead;
+      notes.nodesRead += detail::readNodeCache(nodesFile(o, so), key, skin->nodes());
       return std::move(*skin);
     }
   if (progress) progress("skin", 0.0);
@@ -66,6 +71,14 @@ Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSur
     if (Status s = detail::writeSkinCache(file, key, *skin); !s) return std::unexpected(s.error());
   if (progress) progress("skin", 1.0);
   return skin;
+}
+
+// Keeps the node distances the parts on `skin` needed, read back and new, for the next run.
+Status keepNodes(const cadgen::SkinSurface& skin, const cadgen::SkinSurfaceOptions& so,
+                 const PartDesignOptions& o, PartDesignNotes& notes) {
+  notes.nodesComputed += skin.nodes().storedSince();
+  if (o.skinCacheDir.empty() || skin.nodes().storedSince() == 0) return {};
+  return detail::writeNodeCache(nodesFile(o, so), skinKey(o.scanKey, so), skin.nodes());
 }
 
 std::string failedNames(const PartsManifest& m) {
@@ -86,6 +99,8 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
   Result<cadgen::SkinSurface> skin = closedSkin(scanMm, o.skin, o, progress, notes);
   if (!skin) return std::unexpected(skin.error());
   Result<cadgen::PartSet> set = cadgen::generateParts(*skin, layout, o.cadgen, progress);
+  if (set)
+    if (Status s = keepNodes(*skin, o.skin, o, notes); !s) return std::unexpected(s.error());
   // A filled scan is the scan itself wherever it had skin and is closed in seconds; the wrap
   // takes about a minute but rounds every crease and lid below its 2.5 mm radius. Where the
   // filled scan leaves a part failing (a patch's crease under a band), the whole set is built
@@ -100,6 +115,8 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
     if (!wrapped) return std::unexpected(wrapped.error());
     Result<cadgen::PartSet> again = cadgen::generateParts(*wrapped, layout, o.cadgen, progress);
     if (!again) return std::unexpected(again.error());
+    if (Status s = keepNodes(*wrapped, wrapOptions, o, notes); !s)
+      return std::unexpected(s.error());
     const std::string onFilled =
         fmt::format("on the filled scan ({}) {} part{} failed ({})", skin->report().method,
                     set->manifest.failures.size(), set->manifest.failures.size() == 1 ? "" : "s",

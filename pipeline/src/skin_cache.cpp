@@ -3,9 +3,15 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <bit>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <tuple>
+#include <vector>
 
 #include "exofit/core/atomic_file.h"
 #include "exofit/io/file_hash.h"
@@ -19,6 +25,7 @@ using nlohmann::json;
 namespace {
 
 constexpr std::string_view kMagic = "exofit-skin-cache 1\n";
+constexpr std::string_view kNodesMagic = "exofit-skin-nodes 1\n";
 
 static_assert(std::endian::native == std::endian::little,
               "the skin cache stores little-endian numbers as the machine has them");
@@ -47,27 +54,70 @@ cadgen::SkinReport reportFrom(const json& j) {
   return r;
 }
 
+// A cache file: the magic line, a JSON header line, the payload. The header and the payload when
+// the file starts with `magic`, its header is a JSON object holding `key`, and the payload's
+// SHA-256 is the header's; nullopt otherwise.
+struct Framed {
+  json header;
+  std::string_view payload;
+};
+
+std::optional<Framed> readFramed(const std::string& bytes, std::string_view magic,
+                                 const std::string& key) {
+  if (!bytes.starts_with(magic)) return std::nullopt;
+  const std::size_t headerEnd = bytes.find('\n', magic.size());
+  if (headerEnd == std::string::npos) return std::nullopt;
+  json header = json::parse(bytes.begin() + std::ptrdiff_t(magic.size()),
+                            bytes.begin() + std::ptrdiff_t(headerEnd), nullptr,
+                            /*allow_exceptions=*/false);
+  if (header.is_discarded() || !header.is_object()) return std::nullopt;
+  const auto k = header.find("key");
+  const auto sha = header.find("payload_sha256");
+  if (k == header.end() || !k->is_string() || k->get<std::string>() != key || sha == header.end() ||
+      !sha->is_string())
+    return std::nullopt;
+  const std::string_view payload = std::string_view(bytes).substr(headerEnd + 1);
+  if (io::sha256Hex(payload) != sha->get<std::string>()) return std::nullopt;
+  return Framed{std::move(header), payload};
+}
+
+Status writeFramed(const fs::path& path, std::string_view magic, json header,
+                   const std::string& payload) {
+  header["payload_sha256"] = io::sha256Hex(payload);
+  std::error_code ec;
+  fs::create_directories(path.parent_path(), ec);
+  if (ec)
+    return fail(ErrorCode::OutputWriteFailed,
+                fmt::format("{}: cannot create the cache folder ({})", path.parent_path().string(),
+                            ec.message()));
+  return writeFileAtomically(path, std::string(magic) + header.dump() + "\n" + payload);
+}
+
+// A stored block: spacing (float64), index (3 × int32), which of its 512 nodes hold a value
+// (8 × uint64, bit s of word s / 64), then those values (float32) in slot order. Nodes sit
+// sparsely in a block (a part's narrow band, its mesher's corner samples 8 voxels apart): on
+// subject_a 4.3 M values fill 7 % of their blocks' slots.
+using Block = cadgen::SkinNodeStore::Block;
+constexpr std::size_t kSlots = std::tuple_size_v<decltype(Block::values)>;
+constexpr std::size_t kMaskWords = kSlots / 64;
+constexpr std::size_t kBlockHeadBytes =
+    sizeof(double) + 3 * sizeof(std::int32_t) + kMaskWords * sizeof(std::uint64_t);
+
 }  // namespace
 
 std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std::string& key) {
   const std::optional<std::string> bytes = readFileText(path);
-  if (!bytes || !bytes->starts_with(kMagic)) return std::nullopt;
-  const std::size_t headerEnd = bytes->find('\n', kMagic.size());
-  if (headerEnd == std::string::npos) return std::nullopt;
-  const json header = json::parse(bytes->begin() + std::ptrdiff_t(kMagic.size()),
-                                  bytes->begin() + std::ptrdiff_t(headerEnd), nullptr,
-                                  /*allow_exceptions=*/false);
-  if (header.is_discarded() || !header.is_object()) return std::nullopt;
+  if (!bytes) return std::nullopt;
+  const std::optional<Framed> framed = readFramed(*bytes, kMagic, key);
+  if (!framed) return std::nullopt;
+  const json& header = framed->header;
   try {
-    if (header.at("key").get<std::string>() != key) return std::nullopt;
     const long long nv = header.at("vertices").get<long long>();
     const long long nf = header.at("faces").get<long long>();
-    const std::string_view payload = std::string_view(*bytes).substr(headerEnd + 1);
+    const std::string_view payload = framed->payload;
     const std::size_t vertexBytes = std::size_t(nv) * 3 * sizeof(double);
     const std::size_t faceBytes = std::size_t(nf) * 3 * sizeof(int);
-    if (nv <= 0 || nf <= 0 || payload.size() != vertexBytes + faceBytes ||
-        io::sha256Hex(payload) != header.at("payload_sha256").get<std::string>())
-      return std::nullopt;
+    if (nv <= 0 || nf <= 0 || payload.size() != vertexBytes + faceBytes) return std::nullopt;
     Mesh mesh;
     mesh.vertices.resize(nv, 3);
     mesh.faces.resize(nf, 3);
@@ -90,18 +140,68 @@ Status writeSkinCache(const fs::path& path, const std::string& key,
   std::string payload(vertexBytes + faceBytes, '\0');
   std::memcpy(payload.data(), mesh.vertices.data(), vertexBytes);
   std::memcpy(payload.data() + vertexBytes, mesh.faces.data(), faceBytes);
-  const json header = {{"key", key},
-                       {"vertices", mesh.vertexCount()},
-                       {"faces", mesh.faceCount()},
-                       {"report", reportJson(skin.report())},
-                       {"payload_sha256", io::sha256Hex(payload)}};
-  std::error_code ec;
-  fs::create_directories(path.parent_path(), ec);
-  if (ec)
-    return fail(ErrorCode::OutputWriteFailed,
-                fmt::format("{}: cannot create the cache folder ({})", path.parent_path().string(),
-                            ec.message()));
-  return writeFileAtomically(path, std::string(kMagic) + header.dump() + "\n" + payload);
+  return writeFramed(path, kMagic,
+                     {{"key", key},
+                      {"vertices", mesh.vertexCount()},
+                      {"faces", mesh.faceCount()},
+                      {"report", reportJson(skin.report())}},
+                     payload);
+}
+
+long long readNodeCache(const fs::path& path, const std::string& key,
+                        cadgen::SkinNodeStore& store) {
+  const std::optional<std::string> bytes = readFileText(path);
+  if (!bytes) return 0;
+  const std::optional<Framed> framed = readFramed(*bytes, kNodesMagic, key);
+  if (!framed) return 0;
+  const auto count = framed->header.find("blocks");
+  if (count == framed->header.end() || !count->is_number_integer()) return 0;
+  const long long n = count->get<long long>();
+  const std::string_view payload = framed->payload;
+  if (n < 0 || payload.size() < std::size_t(n) * kBlockHeadBytes) return 0;
+  std::vector<Block> blocks(static_cast<std::size_t>(n));
+  std::size_t at = 0;
+  for (Block& b : blocks) {
+    if (payload.size() - at < kBlockHeadBytes) return 0;
+    std::array<std::uint64_t, kMaskWords> mask{};
+    std::memcpy(&b.spacingMm, payload.data() + at, sizeof(double));
+    std::memcpy(b.index.data(), payload.data() + at + sizeof(double), 3 * sizeof(std::int32_t));
+    std::memcpy(mask.data(), payload.data() + at + sizeof(double) + 3 * sizeof(std::int32_t),
+                sizeof(mask));
+    at += kBlockHeadBytes;
+    for (std::size_t s = 0; s < kSlots; ++s) {
+      b.values[s] = std::numeric_limits<float>::quiet_NaN();
+      if (!((mask[s / 64] >> (s % 64)) & 1u)) continue;
+      if (payload.size() - at < sizeof(float)) return 0;
+      std::memcpy(&b.values[s], payload.data() + at, sizeof(float));
+      at += sizeof(float);
+    }
+  }
+  if (at != payload.size()) return 0;
+  const long long before = store.nodeCount();
+  store.restore(blocks);
+  return store.nodeCount() - before;
+}
+
+Status writeNodeCache(const fs::path& path, const std::string& key,
+                      const cadgen::SkinNodeStore& store) {
+  const std::vector<Block> blocks = store.snapshot();
+  std::string payload;
+  payload.reserve(blocks.size() * (kBlockHeadBytes + 64 * sizeof(float)));
+  auto put = [&](const void* p, std::size_t size) {
+    payload.append(static_cast<const char*>(p), size);
+  };
+  for (const Block& b : blocks) {
+    std::array<std::uint64_t, kMaskWords> mask{};
+    for (std::size_t s = 0; s < kSlots; ++s)
+      if (!std::isnan(b.values[s])) mask[s / 64] |= std::uint64_t(1) << (s % 64);
+    put(&b.spacingMm, sizeof(double));
+    put(b.index.data(), 3 * sizeof(std::int32_t));
+    put(mask.data(), sizeof(mask));
+    for (std::size_t s = 0; s < kSlots; ++s)
+      if (!std::isnan(b.values[s])) put(&b.values[s], sizeof(float));
+  }
+  return writeFramed(path, kNodesMagic, {{"key", key}, {"blocks", blocks.size()}}, payload);
 }
 
 }  // namespace exofit::pipeline::detail

@@ -26,4 +26,19 @@ std::optional<cadgen::SkinSurface> readSkinCache(const std::filesystem::path& pa
 Status writeSkinCache(const std::filesystem::path& path, const std::string& key,
                       const cadgen::SkinSurface& skin);
 
+// The skin distances at lattice nodes that an earlier run's parts needed
+// (cadgen::SkinNodeStore), stored beside the skin as `DIR/.cache/skin-CLOSURE.nodes.bin`: a
+// re-run after an override rebuilds its parts from them, asking the skin only for nodes no
+// earlier run reached (two thirds of the parts stage is those queries). The file holds a text
+// header (key, block count, payload SHA-256), then per block its spacing (float64), index
+// (3 × int32) and 512 float32 values (NaN where not computed).
+// Adds the stored blocks to `store` when the file holds `key` and reads back whole; returns the
+// number of nodes added (0 on a miss).
+long long readNodeCache(const std::filesystem::path& path, const std::string& key,
+                        cadgen::SkinNodeStore& store);
+
+// Stores every block of `store` at `path` under `key`, atomically. Errors: OutputWriteFailed.
+Status writeNodeCache(const std::filesystem::path& path, const std::string& key,
+                      const cadgen::SkinNodeStore& store);
+
 }  // namespace exofit::pipeline::detail

@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include "test_meshes.h"
 
@@ -97,6 +101,64 @@ TEST(SkinSurface, TheWrapOfAnOpenScanIsASolidNotASheet) {
   EXPECT_GT(volumeOf(*skin), 0.97 * kSphereVolume);
   EXPECT_LT(volumeOf(*skin), 1.03 * kSphereVolume);
   EXPECT_LT(skin->signedDistanceMm(Eigen::Vector3d::Zero()), -25.0) << "the centre is inside";
+}
+
+TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
+  SkinNodeStore store;
+  EXPECT_FALSE(store.find(1.0, 0, 0, 0));
+  store.store(1.0, -1, -9, 17, 2.5f);   // negative indices: the lattice is the scan frame's
+  store.store(2.0, -1, -9, 17, -4.0f);  // the same indices on another lattice
+  store.store(1.0, 7, 7, 7, 0.25f);
+  store.store(1.0, 8, 7, 7, std::numeric_limits<float>::quiet_NaN());  // never stored
+  EXPECT_EQ(store.find(1.0, -1, -9, 17), 2.5f);
+  EXPECT_EQ(store.find(2.0, -1, -9, 17), -4.0f);
+  EXPECT_EQ(store.find(1.0, 7, 7, 7), 0.25f);
+  EXPECT_FALSE(store.find(1.0, 8, 7, 7));
+  EXPECT_FALSE(store.find(1.0, -1, -9, 16));
+  EXPECT_FALSE(store.find(1.25, -1, -9, 17));
+  EXPECT_EQ(store.nodeCount(), 3);
+  const std::vector<SkinNodeStore::Block> blocks = store.snapshot();
+  ASSERT_EQ(blocks.size(), 3u);  // (-1,-9,17) and (7,7,7) lie in different blocks
+  EXPECT_EQ(blocks[0].spacingMm, 1.0);
+  EXPECT_EQ(blocks[0].index, (std::array<std::int32_t, 3>{-1, -2, 2}));
+  EXPECT_EQ(blocks[1].index, (std::array<std::int32_t, 3>{0, 0, 0}));
+  EXPECT_EQ(blocks[2].spacingMm, 2.0);
+
+  SkinNodeStore other;
+  other.store(1.0, 7, 7, 7, 9.0f);  // a value already held is kept
+  other.restore(blocks);
+  EXPECT_EQ(other.find(1.0, 7, 7, 7), 9.0f);
+  EXPECT_EQ(other.find(1.0, -1, -9, 17), 2.5f);
+  EXPECT_EQ(other.find(2.0, -1, -9, 17), -4.0f);
+  EXPECT_EQ(other.nodeCount(), 3);
+}
+
+// Two parts' fields over overlapping boxes read the nodes they share from the skin's store: the
+// second asks the skin only for nodes outside the first box, and both give the same value
+// wherever their boxes overlap (to rounding: the weights are fractions of cells counted from
+// each lattice's own corner).
+TEST(SkinDistanceField, FieldsOfOneSkinShareTheirNodes) {
+  const Result<SkinSurface> skin = buildSkinSurface(test::uvSphere(30.0, 24, 48));
+  ASSERT_TRUE(skin) << skin.error().message;
+  const Eigen::AlignedBox3d first(Eigen::Vector3d(-40, -40, -6), Eigen::Vector3d(40, 40, 6));
+  const Eigen::AlignedBox3d second(Eigen::Vector3d(-40.3, -40.3, -6.3),
+                                   Eigen::Vector3d(40.3, 40.3, 6.3));  // other box, same nodes
+  const SkinDistanceField a(*skin, first, 1.0, 0.0);
+  std::vector<Eigen::Vector3d> points;
+  for (double x = -38.0; x <= 38.0; x += 2.3)
+    for (double y = -38.0; y <= 38.0; y += 2.9) points.emplace_back(x, y, 0.7);
+  std::vector<double> values;
+  for (const Eigen::Vector3d& p : points) values.push_back(a.signedDistanceMm(p));
+  const long long asked = a.exactQueries();
+  EXPECT_GT(asked, 200);
+  EXPECT_EQ(skin->nodes().nodeCount(), asked);
+  const SkinDistanceField b(*skin, second, 1.0, 0.0);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    EXPECT_NEAR(b.signedDistanceMm(points[k]), values[k], 1e-9) << points[k].transpose();
+  EXPECT_EQ(b.exactQueries(), 0);
+  // A point only the larger box covers needs new nodes.
+  EXPECT_NEAR(b.signedDistanceMm({40.1, 0.0, 0.0}), 10.1, 0.05);
+  EXPECT_GT(b.exactQueries(), 0);
 }
 
 }  // namespace

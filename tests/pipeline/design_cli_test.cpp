@@ -213,7 +213,8 @@ TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
 }
 
 // The closed skin depends on the scan only: a re-run after an override reads it back from
-// .cache/skin-auto.bin, and the parts built on it are the bytes a run that closes the scan afresh
+// .cache/skin-auto.bin (and the skin distances at lattice nodes from skin-auto.nodes.bin), and
+// the parts built on it are the bytes a run that closes the scan afresh
 // (--no-cache, another folder) writes.
 TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   const auto scans = samples();
@@ -246,7 +247,10 @@ TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
     if (stage["stage"] == "parts") partsNote = stage.value("note", "");
   if (r.exitCode == 0) {
     EXPECT_NE(partsNote.find("read from .cache"), std::string::npos) << partsNote;
+    // The skin distances the first run's parts needed were read back, not asked again.
+    EXPECT_EQ(partsNote.find("at 0 lattice nodes read"), std::string::npos) << partsNote;
   }
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / ".cache" / "skin-auto.nodes.bin"));
   // Read, not rewritten (a write replaces the file).
   EXPECT_EQ(fs::last_write_time(dir / "out" / ".cache" / "skin-auto.bin"), skinWritten);
 

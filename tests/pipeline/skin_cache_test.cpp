@@ -86,5 +86,46 @@ TEST(SkinCache, WritingIntoAFileWhereAFolderMustBeFailsWithTheCause) {
   EXPECT_EQ(s.error().code, ErrorCode::OutputWriteFailed);
 }
 
+// The node distances a run's parts needed come back bit for bit into a new skin's store, so a
+// field over the same box asks the skin for none of them; a file under another key, truncated
+// or changed, adds nothing.
+TEST(SkinCache, NodeDistancesReadBackBitForBitAndSpareTheSkinItsQueries) {
+  test::TempDir dir("exofit_skin_nodes");
+  const fs::path file = dir.path() / ".cache" / "skin.nodes.bin";
+  const cadgen::SkinSurface skin = sphereSkin();
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-40, -40, -8), Eigen::Vector3d(40, 40, 8));
+  std::vector<double> values;
+  {
+    const cadgen::SkinDistanceField field(skin, box);
+    for (double x = -35.0; x <= 35.0; x += 3.7)
+      for (double y = -35.0; y <= 35.0; y += 4.1)
+        values.push_back(field.signedDistanceMm({x, y, 1.3}));
+    EXPECT_GT(field.exactQueries(), 100);
+  }
+  ASSERT_TRUE(writeNodeCache(file, "key-1", skin.nodes()));
+
+  const cadgen::SkinSurface again = sphereSkin();
+  EXPECT_EQ(readNodeCache(file, "key-2", again.nodes()), 0) << "another skin";
+  const std::string bytes = bytesOf(file);
+  writeBytes(file, bytes.substr(0, bytes.size() - 10));
+  EXPECT_EQ(readNodeCache(file, "key-1", again.nodes()), 0) << "truncated";
+  std::string flipped = bytes;
+  flipped[flipped.size() - 7] ^= 0x01;
+  writeBytes(file, flipped);
+  EXPECT_EQ(readNodeCache(file, "key-1", again.nodes()), 0) << "a changed byte";
+  writeBytes(file, "exofit-skin-nodes 1\n{\"key\":\"key-1\",\"blocks\":\"many\"}\n");
+  EXPECT_EQ(readNodeCache(file, "key-1", again.nodes()), 0) << "a count that is not a number";
+  EXPECT_EQ(again.nodes().nodeCount(), 0);
+
+  writeBytes(file, bytes);
+  EXPECT_EQ(readNodeCache(file, "key-1", again.nodes()), skin.nodes().nodeCount());
+  const cadgen::SkinDistanceField field(again, box);
+  std::size_t k = 0;
+  for (double x = -35.0; x <= 35.0; x += 3.7)
+    for (double y = -35.0; y <= 35.0; y += 4.1)
+      EXPECT_EQ(field.signedDistanceMm({x, y, 1.3}), values[k++]) << x << " " << y;
+  EXPECT_EQ(field.exactQueries(), 0) << "every node came from the file";
+}
+
 }  // namespace
 }  // namespace exofit::pipeline::detail

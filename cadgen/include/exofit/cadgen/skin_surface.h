@@ -7,11 +7,14 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "exofit/core/error.h"
 #include "exofit/core/mesh.h"
@@ -48,6 +51,43 @@ struct SkinReport {
   double deviationMaxMm = 0.0;  // … and maximum
 };
 
+// The skin's signed distances at the nodes of the lattices SkinDistanceField reads (node =
+// spacing × an integer index, the same lattice for every part): one store per skin, shared by
+// the fields of all its parts, so that a node two parts both need is asked of the skin once;
+// pipeline keeps it between runs, so that a re-run after a landmark override asks the skin only
+// for nodes no earlier run needed. Values are the skin's own (as float), so a part built from
+// stored values is bit-identical to one built from fresh queries. find and store are
+// thread-safe; snapshot and restore must not run while parts are built.
+class SkinNodeStore {
+ public:
+  static constexpr int kBlockEdge = 8;  // nodes per block edge
+  struct Block {
+    double spacingMm = 0.0;
+    std::array<std::int32_t, 3> index = {};  // holds nodes index·8 … index·8 + 7 on each axis
+    std::array<float, kBlockEdge* kBlockEdge* kBlockEdge> values = {};  // NaN: not computed
+  };
+
+  SkinNodeStore();
+  ~SkinNodeStore();
+  SkinNodeStore(const SkinNodeStore&) = delete;
+  SkinNodeStore& operator=(const SkinNodeStore&) = delete;
+
+  // The stored distance at node (i, j, k) of the lattice of this spacing; nullopt if none.
+  std::optional<float> find(double spacingMm, long long i, long long j, long long k) const;
+  void store(double spacingMm, long long i, long long j, long long k, float value);
+  // Every block, ordered by spacing and index (so equal stores give equal files).
+  std::vector<Block> snapshot() const;
+  // Adds the computed values of `blocks` (a stored value is kept where both have one).
+  void restore(const std::vector<Block>& blocks);
+  long long nodeCount() const;                              // values held
+  long long storedSince() const { return stored_.load(); }  // values added by store()
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::atomic<long long> stored_{0};
+};
+
 // A closed, outward skin with exact distance queries (CGAL AABB tree; sign from angle-weighted
 // pseudo-normals, exact for closed manifold surfaces). Thread-safe for queries.
 class SkinSurface {
@@ -66,6 +106,9 @@ class SkinSurface {
                                  const Eigen::Vector3d& direction) const;
   const Mesh& mesh() const;  // the closed skin, mm
   const SkinReport& report() const;
+  // The distances at lattice nodes computed so far for this skin (a cache: filled while parts
+  // are built, even through a const skin).
+  SkinNodeStore& nodes() const;
 
   struct Impl;
 
@@ -130,7 +173,8 @@ class SkinDistanceField {
   std::optional<Cell> cellOf(const Eigen::Vector3d& pointMm) const;
   double node(long long i, long long j, long long k) const;
   const SkinSurface& skin_;
-  Eigen::Vector3d origin_ = {};
+  Eigen::Vector3d origin_ = {};          // = spacing_ × first_
+  std::array<long long, 3> first_ = {};  // the lattice's lowest node, in global node indices
   double spacing_;
   long long nx_, ny_, nz_;
   std::unique_ptr<std::atomic<float>[]> values_;

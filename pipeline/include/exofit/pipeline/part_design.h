@@ -30,6 +30,9 @@ struct PartDesignNotes {
   // the wrap (manifest.skinMethod says which set was kept).
   int skinsRead = 0;    // closed skins read back from skinCacheDir
   int skinsClosed = 0;  // closed skins made from the scan
+  // Skin distances at lattice nodes read back from skinCacheDir, and asked of the skin.
+  long long nodesRead = 0;
+  long long nodesComputed = 0;
 };
 
 // Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
