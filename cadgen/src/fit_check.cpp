@@ -31,9 +31,9 @@ std::vector<FaceGap> classify(const Mesh& part, const SkinSurface& skin, const G
     g.area = 0.5 * n.norm();
     if (g.area <= 0.0) return;
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
-    const Eigen::Vector3d q = skin.closestPointMm(centroid);
+    const auto [gap, q] = skin.signedDistanceAndClosestMm(centroid);
     const Eigen::Vector3d toward = q - centroid;
-    g.gap = skin.signedDistanceMm(centroid);
+    g.gap = gap;
     g.target = target(centroid);
     const double len = toward.norm();
     const bool facing = len > 1e-9 && n.normalized().dot(toward / len) >= o.facingCos;

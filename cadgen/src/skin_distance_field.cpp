@@ -81,32 +81,36 @@ void SkinNodeStore::store(double spacingMm, long long i, long long j, long long 
   stored_.fetch_add(1, std::memory_order_relaxed);
 }
 
-std::vector<SkinNodeStore::Block> SkinNodeStore::snapshot() const {
-  std::vector<Block> out;
-  out.reserve(impl_->blocks.size());
-  for (const auto& [key, block] : impl_->blocks) {
-    Block b;
+void SkinNodeStore::forEachBlock(const std::function<void(const Block&)>& visit) const {
+  std::vector<std::pair<BlockKey, const AtomicBlock*>> order;
+  order.reserve(impl_->blocks.size());
+  for (const auto& [key, block] : impl_->blocks) order.emplace_back(key, block.get());
+  const auto rank = [](const BlockKey& k) {
+    return std::tuple(std::bit_cast<double>(k.spacingBits), k.i, k.j, k.k);
+  };
+  std::sort(order.begin(), order.end(),
+            [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  Block b;
+  for (const auto& [key, block] : order) {
     b.spacingMm = std::bit_cast<double>(key.spacingBits);
     b.index = {key.i, key.j, key.k};
     for (std::size_t s = 0; s < b.values.size(); ++s)
       b.values[s] = block->values[s].load(std::memory_order_relaxed);
-    out.push_back(b);
+    visit(b);
   }
-  std::sort(out.begin(), out.end(), [](const Block& a, const Block& b) {
-    return std::tie(a.spacingMm, a.index) < std::tie(b.spacingMm, b.index);
-  });
-  return out;
 }
 
-void SkinNodeStore::restore(const std::vector<Block>& blocks) {
-  for (const Block& b : blocks) {
-    if (!(b.spacingMm > 0.0) || !std::isfinite(b.spacingMm)) continue;
-    AtomicBlock& block = impl_->blockAt(
-        BlockKey{std::bit_cast<std::uint64_t>(b.spacingMm), b.index[0], b.index[1], b.index[2]});
-    for (std::size_t s = 0; s < b.values.size(); ++s)
-      if (!std::isnan(b.values[s]) && std::isnan(block.values[s].load(std::memory_order_relaxed)))
-        block.values[s].store(b.values[s], std::memory_order_relaxed);
-  }
+long long SkinNodeStore::restore(const Block& b) {
+  if (!(b.spacingMm > 0.0) || !std::isfinite(b.spacingMm)) return 0;
+  AtomicBlock& block = impl_->blockAt(
+      BlockKey{std::bit_cast<std::uint64_t>(b.spacingMm), b.index[0], b.index[1], b.index[2]});
+  long long added = 0;
+  for (std::size_t s = 0; s < b.values.size(); ++s)
+    if (!std::isnan(b.values[s]) && std::isnan(block.values[s].load(std::memory_order_relaxed))) {
+      block.values[s].store(b.values[s], std::memory_order_relaxed);
+      ++added;
+    }
+  return added;
 }
 
 long long SkinNodeStore::nodeCount() const {
@@ -214,8 +218,7 @@ std::pair<double, Eigen::Vector3d> SkinDistanceField::distanceAndGradient(
   const std::optional<Cell> cell = cellOf(p);
   if (!cell) {
     queries_.fetch_add(1, std::memory_order_relaxed);
-    const double d = skin_.signedDistanceMm(p);
-    const Eigen::Vector3d q = skin_.closestPointMm(p);
+    const auto [d, q] = skin_.signedDistanceAndClosestMm(p);
     const Eigen::Vector3d g = (p - q).norm() > 1e-12
                                   ? Eigen::Vector3d((p - q).normalized() * (d < 0 ? -1.0 : 1.0))
                                   : Eigen::Vector3d::UnitZ();

@@ -205,6 +205,14 @@ double SkinSurface::signedDistanceMm(const Eigen::Vector3d& p) const {
   return d.dot(n) < 0.0 ? -dist : dist;
 }
 
+std::pair<double, Eigen::Vector3d> SkinSurface::signedDistanceAndClosestMm(
+    const Eigen::Vector3d& p) const {
+  const auto [q, n] = impl_->closestWithNormal(p);
+  const Eigen::Vector3d d = p - q;
+  const double dist = d.norm();
+  return {d.dot(n) < 0.0 ? -dist : dist, q};
+}
+
 Eigen::Vector3d SkinSurface::closestPointMm(const Eigen::Vector3d& p) const {
   return toEigen(impl_->tree.closest_point(toPoint(p)));
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <tuple>
@@ -100,8 +101,9 @@ Status writeFramed(const fs::path& path, std::string_view magic, json header,
 using Block = cadgen::SkinNodeStore::Block;
 constexpr std::size_t kSlots = std::tuple_size_v<decltype(Block::values)>;
 constexpr std::size_t kMaskWords = kSlots / 64;
-constexpr std::size_t kBlockHeadBytes =
-    sizeof(double) + 3 * sizeof(std::int32_t) + kMaskWords * sizeof(std::uint64_t);
+using MaskWords = std::array<std::uint64_t, kMaskWords>;
+constexpr std::size_t kMaskOffset = sizeof(double) + 3 * sizeof(std::int32_t);
+constexpr std::size_t kBlockHeadBytes = kMaskOffset + sizeof(MaskWords);
 
 }  // namespace
 
@@ -159,40 +161,50 @@ long long readNodeCache(const fs::path& path, const std::string& key,
   const long long n = count->get<long long>();
   const std::string_view payload = framed->payload;
   if (n < 0 || payload.size() < std::size_t(n) * kBlockHeadBytes) return 0;
-  std::vector<Block> blocks(static_cast<std::size_t>(n));
-  std::size_t at = 0;
-  for (Block& b : blocks) {
-    if (payload.size() - at < kBlockHeadBytes) return 0;
-    std::array<std::uint64_t, kMaskWords> mask{};
-    std::memcpy(&b.spacingMm, payload.data() + at, sizeof(double));
-    std::memcpy(b.index.data(), payload.data() + at + sizeof(double), 3 * sizeof(std::int32_t));
-    std::memcpy(mask.data(), payload.data() + at + sizeof(double) + 3 * sizeof(std::int32_t),
-                sizeof(mask));
-    at += kBlockHeadBytes;
+  // Each block's head and values, walked once to check the layout before any value goes in
+  // the store, then read.
+  const auto walk = [&](const std::function<void(std::size_t head, const MaskWords&)>& visit) {
+    std::size_t at = 0;
+    for (long long k = 0; k < n; ++k) {
+      if (payload.size() - at < kBlockHeadBytes) return false;
+      MaskWords mask{};
+      std::memcpy(mask.data(), payload.data() + at + kMaskOffset, sizeof(mask));
+      std::size_t values = 0;
+      for (std::uint64_t w : mask) values += std::size_t(std::popcount(w));
+      if (payload.size() - at - kBlockHeadBytes < values * sizeof(float)) return false;
+      if (visit) visit(at, mask);
+      at += kBlockHeadBytes + values * sizeof(float);
+    }
+    return at == payload.size();
+  };
+  if (!walk({})) return 0;
+  long long added = 0;
+  Block b;
+  walk([&](std::size_t head, const MaskWords& mask) {
+    std::memcpy(&b.spacingMm, payload.data() + head, sizeof(double));
+    std::memcpy(b.index.data(), payload.data() + head + sizeof(double), 3 * sizeof(std::int32_t));
+    const char* value = payload.data() + head + kBlockHeadBytes;
     for (std::size_t s = 0; s < kSlots; ++s) {
       b.values[s] = std::numeric_limits<float>::quiet_NaN();
       if (!((mask[s / 64] >> (s % 64)) & 1u)) continue;
-      if (payload.size() - at < sizeof(float)) return 0;
-      std::memcpy(&b.values[s], payload.data() + at, sizeof(float));
-      at += sizeof(float);
+      std::memcpy(&b.values[s], value, sizeof(float));
+      value += sizeof(float);
     }
-  }
-  if (at != payload.size()) return 0;
-  const long long before = store.nodeCount();
-  store.restore(blocks);
-  return store.nodeCount() - before;
+    added += store.restore(b);
+  });
+  return added;
 }
 
 Status writeNodeCache(const fs::path& path, const std::string& key,
                       const cadgen::SkinNodeStore& store) {
-  const std::vector<Block> blocks = store.snapshot();
   std::string payload;
-  payload.reserve(blocks.size() * (kBlockHeadBytes + 64 * sizeof(float)));
+  long long count = 0;
   auto put = [&](const void* p, std::size_t size) {
     payload.append(static_cast<const char*>(p), size);
   };
-  for (const Block& b : blocks) {
-    std::array<std::uint64_t, kMaskWords> mask{};
+  store.forEachBlock([&](const Block& b) {
+    ++count;
+    MaskWords mask{};
     for (std::size_t s = 0; s < kSlots; ++s)
       if (!std::isnan(b.values[s])) mask[s / 64] |= std::uint64_t(1) << (s % 64);
     put(&b.spacingMm, sizeof(double));
@@ -200,8 +212,8 @@ Status writeNodeCache(const fs::path& path, const std::string& key,
     put(mask.data(), sizeof(mask));
     for (std::size_t s = 0; s < kSlots; ++s)
       if (!std::isnan(b.values[s])) put(&b.values[s], sizeof(float));
-  }
-  return writeFramed(path, kNodesMagic, {{"key", key}, {"blocks", blocks.size()}}, payload);
+  });
+  return writeFramed(path, kNodesMagic, {{"key", key}, {"blocks", count}}, payload);
 }
 
 }  // namespace exofit::pipeline::detail

@@ -117,7 +117,8 @@ TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
   EXPECT_FALSE(store.find(1.0, -1, -9, 16));
   EXPECT_FALSE(store.find(1.25, -1, -9, 17));
   EXPECT_EQ(store.nodeCount(), 3);
-  const std::vector<SkinNodeStore::Block> blocks = store.snapshot();
+  std::vector<SkinNodeStore::Block> blocks;
+  store.forEachBlock([&](const SkinNodeStore::Block& b) { blocks.push_back(b); });
   ASSERT_EQ(blocks.size(), 3u);  // (-1,-9,17) and (7,7,7) lie in different blocks
   EXPECT_EQ(blocks[0].spacingMm, 1.0);
   EXPECT_EQ(blocks[0].index, (std::array<std::int32_t, 3>{-1, -2, 2}));
@@ -126,7 +127,9 @@ TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
 
   SkinNodeStore other;
   other.store(1.0, 7, 7, 7, 9.0f);  // a value already held is kept
-  other.restore(blocks);
+  long long added = 0;
+  for (const SkinNodeStore::Block& b : blocks) added += other.restore(b);
+  EXPECT_EQ(added, 2);
   EXPECT_EQ(other.find(1.0, 7, 7, 7), 9.0f);
   EXPECT_EQ(other.find(1.0, -1, -9, 17), 2.5f);
   EXPECT_EQ(other.find(2.0, -1, -9, 17), -4.0f);

@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,7 +58,7 @@ struct SkinReport {
 // pipeline keeps it between runs, so that a re-run after a landmark override asks the skin only
 // for nodes no earlier run needed. Values are the skin's own (as float), so a part built from
 // stored values is bit-identical to one built from fresh queries. find and store are
-// thread-safe; snapshot and restore must not run while parts are built.
+// thread-safe; forEachBlock and restore must not run while parts are built.
 class SkinNodeStore {
  public:
   static constexpr int kBlockEdge = 8;  // nodes per block edge
@@ -75,10 +76,12 @@ class SkinNodeStore {
   // The stored distance at node (i, j, k) of the lattice of this spacing; nullopt if none.
   std::optional<float> find(double spacingMm, long long i, long long j, long long k) const;
   void store(double spacingMm, long long i, long long j, long long k, float value);
-  // Every block, ordered by spacing and index (so equal stores give equal files).
-  std::vector<Block> snapshot() const;
-  // Adds the computed values of `blocks` (a stored value is kept where both have one).
-  void restore(const std::vector<Block>& blocks);
+  // Calls `visit` with every block, ordered by spacing and index (equal stores give equal
+  // files), one at a time.
+  void forEachBlock(const std::function<void(const Block&)>& visit) const;
+  // Adds the computed values of `block` (a value already held is kept); returns how many it
+  // added.
+  long long restore(const Block& block);
   long long nodeCount() const;                              // values held
   long long storedSince() const { return stored_.load(); }  // values added by store()
 
@@ -100,6 +103,9 @@ class SkinSurface {
   double signedDistanceMm(const Eigen::Vector3d& pointMm) const;
   // The skin point nearest to `pointMm`.
   Eigen::Vector3d closestPointMm(const Eigen::Vector3d& pointMm) const;
+  // Both from one closest-point search: {signedDistanceMm(p), closestPointMm(p)}.
+  std::pair<double, Eigen::Vector3d> signedDistanceAndClosestMm(
+      const Eigen::Vector3d& pointMm) const;
   // Distance along the unit `direction` from `originMm` to the first skin crossing; nullopt
   // when the ray meets no skin.
   std::optional<double> rayHitMm(const Eigen::Vector3d& originMm,
