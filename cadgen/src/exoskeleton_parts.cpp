@@ -3,11 +3,15 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <numbers>
+#include <optional>
 
 #include "exofit/cadgen/offset_shell.h"
 #include "exofit/cadgen/scissors_parts.h"
@@ -673,10 +677,28 @@ Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
   m.skinMethod = skin.report().method;
   m.skinDeviationP95Mm = skin.report().deviationP95Mm;
   m.skinDeviationMaxMm = skin.report().deviationMaxMm;
-  for (std::size_t i = 0; i < models->size(); ++i) {
-    const PartModel& model = (*models)[i];
-    if (progress) progress("parts", double(i) / double(models->size()));
-    Result<GeneratedPart> part = realisePart(model, skin, o, o.voxelMm);
+  // The parts are independent (each its own lattice, mesh and checks; the skin and its node
+  // store are shared and thread-safe), so they are built side by side: each part's own loops
+  // leave a core idle in its serial steps (CGAL tree builds, repair, the gate's checks). Every
+  // part comes out as when built alone; the first error in part order is reported.
+  const std::size_t n = models->size();
+  std::vector<std::optional<Result<GeneratedPart>>> built(n);
+  std::mutex progressMutex;
+  std::size_t done = 0;
+  if (progress) progress("parts", 0.0);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          built[i] = realisePart((*models)[i], skin, o, o.voxelMm);
+          const std::lock_guard lock(progressMutex);
+          ++done;
+          if (progress) progress("parts", double(done) / double(n + 1));
+        }
+      },
+      tbb::simple_partitioner());
+  for (std::size_t i = 0; i < n; ++i) {
+    Result<GeneratedPart>& part = *built[i];
     if (!part) return std::unexpected(part.error());
     const PartRecord& r = part->record;
     if (const GateCheck* f = r.gate.firstFailure())
