@@ -26,12 +26,13 @@ std::optional<cadgen::SkinSurface> readSkinCache(const std::filesystem::path& pa
 Status writeSkinCache(const std::filesystem::path& path, const std::string& key,
                       const cadgen::SkinSurface& skin);
 
-// The skin distances at lattice nodes that an earlier run's parts needed
+// The skin distances at lattice nodes that earlier runs' parts needed
 // (cadgen::SkinNodeStore), stored beside the skin as `DIR/.cache/skin-CLOSURE.nodes.bin`: a
 // re-run after an override rebuilds its parts from them, asking the skin only for nodes no
-// earlier run reached (two thirds of the parts stage is those queries). The file holds a text
+// earlier run reached (those queries were two thirds of the parts stage). The file holds a text
 // header (key, block count, payload SHA-256), then per block its spacing (float64), index
-// (3 × int32) and 512 float32 values (NaN where not computed).
+// (3 × int32), a mask of the nodes that hold a value (8 × uint64) and those values (float32);
+// docs/formats.md.
 // Adds the stored blocks to `store` when the file holds `key` and reads back whole; returns the
 // number of nodes added (0 on a miss).
 long long readNodeCache(const std::filesystem::path& path, const std::string& key,
