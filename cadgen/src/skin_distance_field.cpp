@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 
 #include "exofit/cadgen/skin_surface.h"
@@ -40,13 +41,18 @@ struct AtomicBlock {
 
 long long floorDiv(long long a, long long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// The block holding node (i, j, k) and the node's slot in it.
-std::pair<BlockKey, int> locate(double spacing, long long i, long long j, long long k) {
+// The block holding node (i, j, k) and the node's slot in it; nullopt for a node whose block
+// index does not fit the file's int32 (a point kilometres from the origin), which is then
+// neither looked up nor stored.
+std::optional<std::pair<BlockKey, int>> locate(double spacing, long long i, long long j,
+                                               long long k) {
   const long long bi = floorDiv(i, kEdge), bj = floorDiv(j, kEdge), bk = floorDiv(k, kEdge);
+  constexpr long long kMax = std::numeric_limits<std::int32_t>::max();
+  if (std::max({std::abs(bi), std::abs(bj), std::abs(bk)}) >= kMax) return std::nullopt;
   const int slot = int(((i - bi * kEdge) * kEdge + (j - bj * kEdge)) * kEdge + (k - bk * kEdge));
-  return {BlockKey{std::bit_cast<std::uint64_t>(spacing), std::int32_t(bi), std::int32_t(bj),
-                   std::int32_t(bk)},
-          slot};
+  return std::pair{BlockKey{std::bit_cast<std::uint64_t>(spacing), std::int32_t(bi),
+                            std::int32_t(bj), std::int32_t(bk)},
+                   slot};
 }
 
 }  // namespace
@@ -66,7 +72,9 @@ SkinNodeStore::~SkinNodeStore() = default;
 
 std::optional<float> SkinNodeStore::find(double spacingMm, long long i, long long j,
                                          long long k) const {
-  const auto [key, slot] = locate(spacingMm, i, j, k);
+  const auto at = locate(spacingMm, i, j, k);
+  if (!at) return std::nullopt;
+  const auto [key, slot] = *at;
   const auto it = impl_->blocks.find(key);
   if (it == impl_->blocks.end()) return std::nullopt;
   const float v = it->second->values[std::size_t(slot)].load(std::memory_order_relaxed);
@@ -75,8 +83,9 @@ std::optional<float> SkinNodeStore::find(double spacingMm, long long i, long lon
 }
 
 void SkinNodeStore::store(double spacingMm, long long i, long long j, long long k, float value) {
-  if (std::isnan(value)) return;
-  const auto [key, slot] = locate(spacingMm, i, j, k);
+  const auto at = locate(spacingMm, i, j, k);
+  if (std::isnan(value) || !at) return;
+  const auto [key, slot] = *at;
   impl_->blockAt(key).values[std::size_t(slot)].store(value, std::memory_order_relaxed);
   stored_.fetch_add(1, std::memory_order_relaxed);
 }

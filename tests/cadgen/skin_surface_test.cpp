@@ -116,6 +116,10 @@ TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
   EXPECT_FALSE(store.find(1.0, 8, 7, 7));
   EXPECT_FALSE(store.find(1.0, -1, -9, 16));
   EXPECT_FALSE(store.find(1.25, -1, -9, 17));
+  const long long far = 8LL * std::numeric_limits<std::int32_t>::max() + 5;  // past int32 blocks
+  store.store(1.0, far, 0, 0, 1.0f);
+  EXPECT_FALSE(store.find(1.0, far, 0, 0));
+  EXPECT_FALSE(store.find(1.0, 5, 0, 0)) << "no block aliases the far node";
   EXPECT_EQ(store.nodeCount(), 3);
   std::vector<SkinNodeStore::Block> blocks;
   store.forEachBlock([&](const SkinNodeStore::Block& b) { blocks.push_back(b); });
