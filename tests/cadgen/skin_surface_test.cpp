@@ -130,6 +130,8 @@ TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
   EXPECT_EQ(blocks[2].spacingMm, 2.0);
 
   SkinNodeStore other;
+  EXPECT_EQ(other.restore(SkinNodeStore::Block{.spacingMm = 1.0}), 0)
+      << "an empty block adds nothing";
   other.store(1.0, 7, 7, 7, 9.0f);  // a value already held is kept
   long long added = 0;
   for (const SkinNodeStore::Block& b : blocks) added += other.restore(b);

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,10 +63,16 @@ struct SkinReport {
 class SkinNodeStore {
  public:
   static constexpr int kBlockEdge = 8;  // nodes per block edge
+  // Every slot "not computed" (NaN), so a block only holds the values put in it.
+  static constexpr std::array<float, kBlockEdge * kBlockEdge * kBlockEdge> notComputed() {
+    std::array<float, kBlockEdge * kBlockEdge * kBlockEdge> a{};
+    a.fill(std::numeric_limits<float>::quiet_NaN());
+    return a;
+  }
   struct Block {
     double spacingMm = 0.0;
     std::array<std::int32_t, 3> index = {};  // holds nodes index·8 … index·8 + 7 on each axis
-    std::array<float, kBlockEdge* kBlockEdge* kBlockEdge> values = {};  // NaN: not computed
+    std::array<float, kBlockEdge* kBlockEdge* kBlockEdge> values = notComputed();  // NaN: none
   };
 
   SkinNodeStore();
