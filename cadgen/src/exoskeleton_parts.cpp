@@ -77,13 +77,23 @@ double roundedRect(double x, double y, double hx, double hy, double rc) {
   return std::hypot(std::max(qx, 0.0), std::max(qy, 0.0)) + std::min(std::max(qx, qy), 0.0) - rc;
 }
 
-DistanceFunction boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec& c,
-                        const Vec& half) {
+KeyedDistance boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec& c, const Vec& half) {
   Eigen::Matrix3d axes;
   axes.col(0) = a;
   axes.col(1) = b;
   axes.col(2) = c;
-  return [=](const Vec& p) { return boxDistance(p, centre, axes, half); };
+  return {[=](const Vec& p) { return boxDistance(p, centre, axes, half); },
+          Recipe("box").add(centre, a, b, c, half).str()};
+}
+
+// A piece of the A3 ring, with every field of the ring's design in its recipe.
+KeyedDistance ringPiece(const SlidingRingDesign& d, RingPiece piece) {
+  Recipe recipe("ring piece");
+  recipe.add(double(static_cast<int>(piece)), d.centreMm, d.axis, d.splitNormal, d.innerRadiusMm,
+             d.innerThicknessMm, d.outerThicknessMm, d.runningClearanceMm, d.outerWidthMm);
+  recipe.add(d.lugLengthMm, d.lugThicknessMm, d.ribHeightMm, d.ribWidthMm, d.splitGapMm,
+             d.boltHoleMm, d.edgeRadiusMm);
+  return {ringPieceDistance(d, piece), recipe.str()};
 }
 
 // The outward skin normal at skin point `p` (central differences of the signed distance just
@@ -102,14 +112,18 @@ Vec skinNormal(const SkinSurface& skin, const Vec& p, const Vec& fallback) {
 // centred on `centreDir`, corners rounded; only on skin within `limbRadiusMm` of the axis, so
 // that the slab and wedge do not also take in another body part that crosses them (the chest,
 // for a forearm flexed toward it).
-LayerFunction bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,
-                        double widthMm, double coverageRad, double innerMm, double limbRadiusMm) {
-  return [=](const Vec& q, const Vec&) {
-    const double axial = std::abs((q - axisPoint).dot(axisDir)) - 0.5 * widthMm;
-    const double around = wedgeDistance(q, axisPoint, axisDir, centreDir, 0.5 * coverageRad);
-    const double radial = radialDistance(q, axisPoint, axisDir) - limbRadiusMm;
-    return LayerSample{std::max(intersectRound(axial, around, 6.0), radial), innerMm};
-  };
+KeyedLayer bandLayer(const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir, double widthMm,
+                     double coverageRad, double innerMm, double limbRadiusMm) {
+  return {[=](const Vec& q, const Vec&) {
+            const double axial = std::abs((q - axisPoint).dot(axisDir)) - 0.5 * widthMm;
+            const double around =
+                wedgeDistance(q, axisPoint, axisDir, centreDir, 0.5 * coverageRad);
+            const double radial = radialDistance(q, axisPoint, axisDir) - limbRadiusMm;
+            return LayerSample{std::max(intersectRound(axial, around, 6.0), radial), innerMm};
+          },
+          Recipe("band")
+              .add(axisPoint, axisDir, centreDir, widthMm, coverageRad, innerMm, limbRadiusMm)
+              .str()};
 }
 
 // Strap slots near both ends of a C-band: through the band, along the limb axis. The web between
@@ -175,13 +189,18 @@ void addBandSlots(PartModel& part, const SkinSurface& skin, const Vec& axisPoint
     const Vec along = (axisDir - axisDir.dot(normal) * normal).normalized();
     const Vec centre = *p;
     const double halfLength = 0.5 * length, reach = 20.0;
-    part.cuts.push_back({[=](const Vec& x) {
-      const Vec v = x - centre;
-      double inside =
-          std::max(std::abs(v.dot(along)) - halfLength, std::abs(v.dot(normal)) - reach);
-      for (const auto& [w, m] : walls) inside = std::max(inside, -(x - w).dot(m));
-      return inside;
-    }});
+    Recipe recipe("strap slot");
+    recipe.add(centre, along, normal, halfLength, reach);
+    for (const auto& [w, m] : walls) recipe.add(w, m);
+    part.cuts.push_back({{[=](const Vec& x) {
+                            const Vec v = x - centre;
+                            double inside = std::max(std::abs(v.dot(along)) - halfLength,
+                                                     std::abs(v.dot(normal)) - reach);
+                            for (const auto& [w, m] : walls)
+                              inside = std::max(inside, -(x - w).dot(m));
+                            return inside;
+                          },
+                          recipe.str()}});
   }
 }
 
@@ -316,28 +335,31 @@ double modelledWall(const Context& c) { return modelledWallMm(c.w, c.o.voxelMm);
 
 // The back plate's outline at a footprint (mm, < 0 on the plate): a rounded rectangle in the
 // lateral–superior plane around where A1 leaves the back, on the back only.
-DistanceFunction backPlateRegion(const Context& c, const Vec& b0) {
+KeyedDistance backPlateRegion(const Context& c, const Vec& b0) {
   const DeviceDimensions& d = c.o.dimensions;
   const Vec L = c.body.lateral, S = c.body.superior, A = c.body.anterior;
   const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm,
                rc = d.backPlateCornerMm;
-  return [=](const Vec& q) {
-    const Vec v = q - b0;
-    return std::max(roundedRect(v.dot(L), v.dot(S), hx, hy, rc), v.dot(A) - 60.0);
-  };
+  return {[=](const Vec& q) {
+            const Vec v = q - b0;
+            return std::max(roundedRect(v.dot(L), v.dot(S), hx, hy, rc), v.dot(A) - 60.0);
+          },
+          Recipe("back plate outline").add(b0, L, S, A, hx, hy, rc).str()};
 }
 
 // The floor of a link: the skin at g, raised over the back plate to clear its outer surface by
 // the running gap, with a smooth step of slope ≤ 0.8 off the plate's outline.
-LayerFloor linkFloor(const Context& c, DistanceFunction plate) {
+KeyedFloor linkFloor(const Context& c, const KeyedDistance& keyedPlate) {
   const double g = c.g;
   const double lift = modelledWall(c) + c.o.runningGapMm;
   const double margin = 1.0, length = 1.5 * lift / 0.8;
-  return [=](const Vec& q) {
-    const double t = (plate(q) - margin) / length;
-    return std::pair<double, double>{g + lift * (1.0 - smooth01(t)),
-                                     lift * smooth01Slope(t) / length};
-  };
+  const DistanceFunction plate = keyedPlate.fn;
+  return {[=](const Vec& q) {
+            const double t = (plate(q) - margin) / length;
+            return std::pair<double, double>{g + lift * (1.0 - smooth01(t)),
+                                             lift * smooth01Slope(t) / length};
+          },
+          Recipe("link floor").add(keyedPlate.recipe, g, lift, margin, length).str()};
 }
 
 // Half-width of a link's strip: wider than the bosses, so that a proximal boss's underside (at
@@ -377,8 +399,12 @@ Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
   const Vec b0 = j1.station.pointMm, L = c.body.lateral, S = c.body.superior, A = c.body.anterior;
   const double hx = 0.5 * d.backPlateWidthMm, hy = 0.5 * d.backPlateHeightMm;
   const double g = c.g;
-  const DistanceFunction region = backPlateRegion(c, b0);
-  part.layers.push_back([=](const Vec& q, const Vec&) { return LayerSample{region(q), g}; });
+  const KeyedDistance keyedRegion = backPlateRegion(c, b0);
+  const DistanceFunction region = keyedRegion.fn;
+  part.layers.push_back({[=](const Vec& q, const Vec&) {
+                           return LayerSample{region(q), g};
+                         },
+                         Recipe("outline at g").add(keyedRegion.recipe, g).str()});
   addProximalBoss(part, j1, c.o);
   for (double s : {-1.0, 1.0}) {
     const Vec at = b0 + s * (hx - 14.0) * L;
@@ -404,13 +430,13 @@ Result<PartModel> backPlate(const Context& c, const JointStack& j1) {
 }
 
 PartModel linkBetween(const Context& c, std::string name, const JointStack& from,
-                      const JointStack& to, std::vector<Vec> path, const LayerFloor& floor) {
+                      const JointStack& to, std::vector<Vec> path, const KeyedFloor& floor) {
   PartModel part{.name = name, .role = name};
   const double layer = from.distalLayerMm;
   const LinkProfile profile{.startMm = layer,
                             .endMm = to.proximalLayerMm,
-                            .startBaseMm = floor(from.station.pointMm).first,
-                            .endBaseMm = floor(to.station.pointMm).first,
+                            .startBaseMm = floor.fn(from.station.pointMm).first,
+                            .endBaseMm = floor.fn(to.station.pointMm).first,
                             .holdStartMm = holdOver(from, c.o)};
   part.layers.push_back(
       pathLayer(path, std::max(stripHalfWidth(from, c.o), stripHalfWidth(to, c.o)),
@@ -450,11 +476,11 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   // Every link follows the skin at g between its joints (raised only where it passes over the
   // back plate); the proximal part's boss of each joint stands on that floor and the distal
   // part climbs over it.
-  const LayerFloor floor = linkFloor(c, backPlateRegion(c, s1->pointMm));
+  const KeyedFloor floor = linkFloor(c, backPlateRegion(c, s1->pointMm));
   const JointStack j1 = planJoint(c.skin, "J1", *s1, c.g, c.o);
-  const JointStack j2 = planJoint(c.skin, "J2", *s2, floor(s2->pointMm).first, c.o);
-  const JointStack j4 = planJoint(c.skin, "J4", *s4, floor(s4->pointMm).first, c.o);
-  const JointStack j5 = planJoint(c.skin, "J5", *s5, floor(s5->pointMm).first, c.o);
+  const JointStack j2 = planJoint(c.skin, "J2", *s2, floor.fn(s2->pointMm).first, c.o);
+  const JointStack j4 = planJoint(c.skin, "J4", *s4, floor.fn(s4->pointMm).first, c.o);
+  const JointStack j5 = planJoint(c.skin, "J5", *s5, floor.fn(s5->pointMm).first, c.o);
 
   std::vector<PartModel> parts;
   Result<PartModel> plate = backPlate(c, j1);
@@ -508,14 +534,14 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
         straightSkinPath(c.skin, s4->pointMm, *end, side4, limbSkinAlong), stripHalfWidth(j4, c.o),
         leavingDistalBoss({.startMm = j4.distalLayerMm,
                            .endMm = endLayer,
-                           .startBaseMm = floor(s4->pointMm).first,
-                           .endBaseMm = floor(*end).first,
+                           .startBaseMm = floor.fn(s4->pointMm).first,
+                           .endBaseMm = floor.fn(*end).first,
                            .holdStartMm = holdOver(j4, c.o),
                            .holdEndMm = 4.0},
                           j4),
         floor));
     addDistalBoss(part, j4, c.o);
-    part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterA));
+    part.solids.push_back(ringPiece(ring, RingPiece::OuterA));
     part.boundsMm = boxAround({s4->pointMm, *end, s4->pointMm + j4.distalTo * s4->outward},
                               j4.bossRadiusMm + std::max(j4.distalLayerMm, endLayer) + c.w + 6.0)
                         .extend(ringBounds(ring));
@@ -525,7 +551,7 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   }
   {
     PartModel part{.name = "outer_ring_clamp", .role = "sliding_ring_outer_clamp"};
-    part.solids.push_back(ringPieceDistance(ring, RingPiece::OuterB));
+    part.solids.push_back(ringPiece(ring, RingPiece::OuterB));
     part.boundsMm = ringBounds(ring);
     parts.push_back(std::move(part));
   }
@@ -541,12 +567,12 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
                   stripHalfWidth(j5, c.o),
                   reachingProximalBoss({.startMm = startLayer,
                                         .endMm = j5.proximalLayerMm,
-                                        .startBaseMm = floor(*start).first,
-                                        .endBaseMm = floor(s5->pointMm).first,
+                                        .startBaseMm = floor.fn(*start).first,
+                                        .endBaseMm = floor.fn(s5->pointMm).first,
                                         .holdStartMm = 4.0},
                                        j5, c),
                   floor));
-    part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerA));
+    part.solids.push_back(ringPiece(ring, RingPiece::InnerA));
     addProximalBoss(part, j5, c.o);
     part.boundsMm = boxAround({*start, s5->pointMm, s5->pointMm + j5.proximalTo * s5->outward},
                               j5.bossRadiusMm + startLayer + c.w + 6.0)
@@ -562,7 +588,7 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
   }
   {
     PartModel part{.name = "inner_ring_clamp", .role = "sliding_ring_inner_clamp"};
-    part.solids.push_back(ringPieceDistance(ring, RingPiece::InnerB));
+    part.solids.push_back(ringPiece(ring, RingPiece::InnerB));
     part.boundsMm = ringBounds(ring);
     parts.push_back(std::move(part));
   }
@@ -588,8 +614,8 @@ Result<std::vector<PartModel>> serialParts(const Context& c) {
         straightSkinPath(c.skin, s5->pointMm, *end, sideF, limbSkinAlong), stripHalfWidth(j5, c.o),
         leavingDistalBoss({.startMm = j5.distalLayerMm,
                            .endMm = c.g,
-                           .startBaseMm = floor(s5->pointMm).first,
-                           .endBaseMm = floor(*end).first,
+                           .startBaseMm = floor.fn(s5->pointMm).first,
+                           .endBaseMm = floor.fn(*end).first,
                            .holdStartMm = holdOver(j5, c.o)},
                           j5),
         floor));
@@ -640,7 +666,8 @@ const std::vector<std::string>& serialPartNames() {
 }
 
 Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
-                              const CadgenOptions& o, const ProgressCallback& progress) {
+                              const CadgenOptions& o, const ProgressCallback& progress,
+                              PartMemo* memo) {
   if (o.bearing != "pin") {
     const Result<Bearing> b = findBearing(o.bearing);
     if (!b) return std::unexpected(b.error());
@@ -690,7 +717,7 @@ Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
       tbb::blocked_range<std::size_t>(0, n, 1),
       [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          built[i] = realisePart((*models)[i], skin, o, o.voxelMm);
+          built[i] = realisePart((*models)[i], skin, o, o.voxelMm, 0.0, memo);
           const std::lock_guard lock(progressMutex);
           ++done;
           if (progress) progress("parts", double(done) / double(n + 1));

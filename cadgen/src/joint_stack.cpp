@@ -139,9 +139,10 @@ JointStack planJoint(const SkinSurface& skin, const std::string& joint, const St
 
 namespace {
 
-DistanceFunction cylinderAlong(const Station& s, double radius, double from, double to) {
+KeyedDistance cylinderAlong(const Station& s, double radius, double from, double to) {
   const Vec p = s.pointMm, d = s.outward;
-  return [=](const Vec& x) { return cappedCylinderDistance(x, p, d, radius, from, to); };
+  return {[=](const Vec& x) { return cappedCylinderDistance(x, p, d, radius, from, to); },
+          Recipe("capped cylinder").add(p, d, radius, from, to).str()};
 }
 
 Axis axisOf(const Station& s) {
@@ -173,9 +174,11 @@ void addProximalBoss(PartModel& part, const JointStack& j, const CadgenOptions& 
   // meets the layer's inner surface at the acute angle an oblique axis would give.
   const double radius = j.bossRadiusMm, from = j.proximalFrom, to = j.proximalTo,
                floor = j.proximalLayerMm + 0.5 * modelledWallMm(o.thicknessMm, o.voxelMm);
-  part.skinSolids.push_back([=](const Vec& x, double d) {
-    return intersect(cappedCylinderDistance(x, p, dir, radius, from, to), floor - d);
-  });
+  part.skinSolids.push_back(
+      {[=](const Vec& x, double d) {
+         return intersect(cappedCylinderDistance(x, p, dir, radius, from, to), floor - d);
+       },
+       Recipe("boss on its layer").add(p, dir, radius, from, to, floor).str()});
   const double top = j.proximalTo + 1.0;
   if (j.pin) {
     const double d = j.pinDiameterMm - o.bores.pinPressFitMm;
@@ -236,8 +239,14 @@ double smooth01(double t) {
 }
 double smooth01Slope(double t) { return t <= 0.0 || t >= 1.0 ? 0.0 : 6.0 * t * (1.0 - t); }
 
-LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
-                        LayerFloor floor) {
+KeyedLayer pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
+                     const KeyedFloor& keyedFloor) {
+  Recipe recipe("path strip");
+  recipe.add(path, halfWidthMm, profile.startMm, profile.endMm, profile.startBaseMm,
+             profile.endBaseMm, profile.holdStartMm, profile.holdEndMm);
+  recipe.add(profile.startHalfWidthMm, profile.startNarrowMm, profile.endHalfWidthMm,
+             profile.endNarrowMm, profile.maxSlope, keyedFloor.recipe);
+  const LayerFloor floor = keyedFloor.fn;
   std::vector<double> along(path.size(), 0.0);
   for (std::size_t i = 1; i < path.size(); ++i)
     along[i] = along[i - 1] + (path[i] - path[i - 1]).norm();
@@ -277,9 +286,9 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     const Vec chord = path[b] - path[a];
     plane[i] = chord.norm() > 1e-9 ? Vec(chord.normalized()) : Vec::Zero();
   }
-  return [path = std::move(path), along = std::move(along), plane = std::move(plane),
-          halfWidthMm, profile, floor, total, riseStart, riseEnd, lengthStart,
-          lengthEnd](const Vec& q, const Vec& point) {
+  LayerFunction layer = [path = std::move(path), along = std::move(along), plane = std::move(plane),
+                         halfWidthMm, profile, floor, total, riseStart, riseEnd, lengthStart,
+                         lengthEnd](const Vec& q, const Vec& point) {
     // nearest: the point's distance to the path; at: its arc, from the segment nearest to it
     // whose slab between two of those planes holds it (the fraction between the planes is
     // continuous across each plane, where both neighbouring segments give the vertex's arc).
@@ -341,6 +350,7 @@ LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkPro
     if (extra > 0.0) out.innerMm += extra, out.slope = std::abs(out.slope) + extraSlope;
     return out;
   };
+  return {std::move(layer), recipe.str()};
 }
 
 double wedgeDistance(const Vec& p, const Vec& axisPoint, const Vec& axisDir, const Vec& centreDir,

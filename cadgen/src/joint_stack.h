@@ -96,11 +96,13 @@ struct LinkProfile {
 // The floor a link keeps at a footprint (inner surface, its slope): the clearance g, raised
 // where the link passes over another part.
 using LayerFloor = std::function<std::pair<double, double>(const Vec& footprintMm)>;
+using KeyedFloor = Keyed<LayerFloor>;
 
 // A strip along `path` of half-width `halfWidthMm` whose inner surface follows `profile`: the
 // skin at the floor between the joints, climbing only where a joint stack needs it.
-LayerFunction pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
-                        LayerFloor floor = {});
+// (An empty floor function: the larger base; its recipe must then say so too.)
+KeyedLayer pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
+                     const KeyedFloor& floor = {{}, "no floor"});
 
 // Signed distance to the wedge of half-angle `halfAngleRad` about `axisDir` through `axisPoint`,
 // centred on the direction `centreDir` (⟂ axisDir).

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -51,7 +52,7 @@ double layerValue(const Vec& p, const SkinDistanceField* field,
 PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
                         const std::vector<LayerFunction>& layers,
                         const std::vector<DistanceFunction>& solids,
-                        const std::vector<std::function<double(const Vec&, double)>>& skinSolids,
+                        const std::vector<SkinSolidFunction>& skinSolids,
                         const std::vector<Cut>& cuts, double w, double r) {
   PartTerms t;
   double d = 0.0;
@@ -60,7 +61,7 @@ PartTerms evaluateTerms(const Vec& p, const SkinDistanceField* field,
   for (const DistanceFunction& s : solids) t.solidValues.push_back(s(p));
   for (const auto& s : skinSolids) t.solidValues.push_back(s(p, d));
   t.cutValues.reserve(cuts.size());
-  for (const Cut& c : cuts) t.cutValues.push_back(c.distance(p));
+  for (const Cut& c : cuts) t.cutValues.push_back(c.distance.fn(p));
   return t;
 }
 
@@ -83,14 +84,14 @@ void snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
     std::vector<double> values(cuts.size());
     std::size_t nearest = 0;
     for (std::size_t k = 0; k < cuts.size(); ++k) {
-      values[k] = cuts[k].distance(p);
+      values[k] = cuts[k].distance.fn(p);
       if (std::abs(values[k]) < std::abs(values[nearest])) nearest = k;
     }
     const double nearestValue = values[nearest], rn = rounding[nearest];
     if (std::abs(nearestValue) > 0.5 * voxelMm) return;
     for (std::size_t k = 0; k < cuts.size(); ++k)
       if (k != nearest && std::abs(values[k]) < std::max(rn, rounding[k])) return;
-    const DistanceFunction& cut = cuts[nearest].distance;
+    const DistanceFunction& cut = cuts[nearest].distance.fn;
     constexpr double h = 1e-4;
     Vec gradient;
     for (int k = 0; k < 3; ++k)
@@ -143,16 +144,97 @@ void snapToCuts(Mesh& mesh, const std::function<double(const Vec&)>& uncut,
 
 }  // namespace
 
+Recipe::Recipe(std::string_view kind) : text_(kind) {}
+
+Recipe& Recipe::operator()(double value) {
+  fmt::format_to(std::back_inserter(text_), " {:a}", value);
+  return *this;
+}
+
+Recipe& Recipe::operator()(const Vec& value) { return (*this)(value.x())(value.y())(value.z()); }
+
+Recipe& Recipe::operator()(std::string_view text) {
+  fmt::format_to(std::back_inserter(text_), " {}:{}", text.size(), text);
+  return *this;
+}
+
+Recipe& Recipe::operator()(const std::vector<Vec>& points) {
+  fmt::format_to(std::back_inserter(text_), " [{}", points.size());
+  for (const Vec& p : points) (*this)(p);
+  text_ += "]";
+  return *this;
+}
+
+std::string partRecipe(const PartModel& m, const CadgenOptions& o, double voxelMm,
+                       double minWallMm) {
+  Recipe r("part 1");
+  r.add(m.name, m.role, m.skinFitted ? 1.0 : 0.0, m.filletMm);
+  if (m.boundsMm.isEmpty())
+    r("no box");
+  else
+    r.add(m.boundsMm.min(), m.boundsMm.max());
+  r.add(o.clearanceMm, o.thicknessMm, o.printerResolutionMm, voxelMm, minWallMm);
+  r.add(o.material.name, o.material.densityGPerCm3);
+  r("notes")(double(m.notes.size()));
+  for (const std::string& note : m.notes) r(note);
+  r("bores")(double(m.bores.size()));
+  for (const BoreRecord& b : m.bores)
+    r.add(b.joint, b.kind, b.bearing, b.diameterMm, b.depthMm, b.axis.pointMm, b.axis.direction);
+  r("layers")(double(m.layers.size()));
+  for (const KeyedLayer& t : m.layers) r(t.recipe);
+  r("solids")(double(m.solids.size()));
+  for (const KeyedDistance& t : m.solids) r(t.recipe);
+  r("skin solids")(double(m.skinSolids.size()));
+  for (const KeyedSkinSolid& t : m.skinSolids) r(t.recipe);
+  r("cuts")(double(m.cuts.size()));
+  for (const Cut& c : m.cuts) r.add(c.distance.recipe, c.roundingMm);
+  return r.str();
+}
+
+namespace {
+
+// The part's record and mesh from what realising it made and measured.
+GeneratedPart assemble(const PartModel& model, KeptPart kept, std::optional<Mesh> gaps,
+                       const CadgenOptions& options) {
+  GeneratedPart part;
+  part.mesh = std::move(kept.mesh);
+  part.gapMap = std::move(gaps);
+  PartRecord& rec = part.record;
+  rec.name = model.name;
+  rec.role = model.role;
+  rec.bores = model.bores;
+  rec.notes = model.notes;
+  rec.gate = std::move(kept.gate);
+  const double volume = rec.gate.volumeMm3.value_or(signedVolume(part.mesh));
+  rec.volumeCm3 = volume / 1000.0;
+  rec.massG = rec.volumeCm3 * options.material.densityGPerCm3;
+  rec.fit = std::move(kept.fit);
+  return part;
+}
+
+}  // namespace
+
 Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& skin,
-                                  const CadgenOptions& options, double voxelMm, double minWallMm) {
+                                  const CadgenOptions& options, double voxelMm, double minWallMm,
+                                  PartMemo* memo) {
+  const bool memoised = memo != nullptr && !options.gapMaps;
+  std::string recipe;
+  if (memoised) {
+    recipe = partRecipe(model, options, voxelMm, minWallMm);
+    if (std::optional<KeptPart> kept = memo->find(model.name, recipe))
+      return assemble(model, std::move(*kept), std::nullopt, options);
+  }
   const OffsetShellOptions shell{.clearanceMm = options.clearanceMm,
                                  .thicknessMm = options.thicknessMm,
                                  .meshing = {.voxelMm = voxelMm}};
   const double w = modelledThicknessMm(shell);
   const double r = borderRadiusMm(shell);
-  const auto layers = model.layers;
-  const auto solids = model.solids;
-  const auto skinSolids = model.skinSolids;
+  std::vector<LayerFunction> layers;
+  for (const KeyedLayer& l : model.layers) layers.push_back(l.fn);
+  std::vector<DistanceFunction> solids;
+  for (const KeyedDistance& s : model.solids) solids.push_back(s.fn);
+  std::vector<SkinSolidFunction> skinSolids;
+  for (const KeyedSkinSolid& s : model.skinSolids) skinSolids.push_back(s.fn);
   const auto cuts = model.cuts;
   std::vector<double> rounding;  // of each cut's edges
   for (const Cut& c : cuts) rounding.push_back(c.roundingMm >= 0.0 ? c.roundingMm : r);
@@ -183,7 +265,7 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
                                     // (a wall thinner than w) on one side. A bearing seat's mouth
                                     // gets its own small lead-in.
                                     for (std::size_t k = 0; k < cuts.size(); ++k)
-                                      f = subtractRound(f, cuts[k].distance(p), rounding[k]);
+                                      f = subtractRound(f, cuts[k].distance.fn(p), rounding[k]);
                                     return f;
                                   },
                               .boundsMm = bounds,
@@ -202,19 +284,12 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
     }
   }
 
-  GeneratedPart part;
-  part.mesh = std::move(*mesh);
-  snapToCuts(part.mesh, uncut, cuts, rounding, voxelMm);
-  PartRecord& rec = part.record;
-  rec.name = model.name;
-  rec.role = model.role;
-  rec.bores = model.bores;
-  rec.notes = model.notes;
-  rec.gate = gatePart(part.mesh, {.minWallMm = minWallMm > 0.0 ? minWallMm : options.thicknessMm,
-                                  .printerResolutionMm = options.printerResolutionMm});
-  const double volume = rec.gate.volumeMm3.value_or(signedVolume(part.mesh));
-  rec.volumeCm3 = volume / 1000.0;
-  rec.massG = rec.volumeCm3 * options.material.densityGPerCm3;
+  KeptPart kept;
+  kept.mesh = std::move(*mesh);
+  snapToCuts(kept.mesh, uncut, cuts, rounding, voxelMm);
+  kept.gate = gatePart(kept.mesh, {.minWallMm = minWallMm > 0.0 ? minWallMm : options.thicknessMm,
+                                   .printerResolutionMm = options.printerResolutionMm});
+  std::optional<Mesh> gaps;
   if (model.skinFitted && field) {
     // The intended gap at a face is the inner surface of the layer piece its footprint lies in;
     // a face that a solid (boss, ring) or a cut (bore, slot) makes is not skin-fitted surface
@@ -231,10 +306,13 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
         return std::numeric_limits<double>::quiet_NaN();
       return t.innerMm;
     };
-    rec.fit = measureFit(part.mesh, skin, target, w);
-    if (options.gapMaps) part.gapMap = gapMap(part.mesh, skin, target, w);
+    kept.fit = measureFit(kept.mesh, skin, target, w);
+    if (options.gapMaps) gaps = gapMap(kept.mesh, skin, target, w);
   }
-  return part;
+  if (memoised)
+    if (Status s = memo->keep(model.name, recipe, kept); !s)
+      return std::unexpected(withContext(s.error(), model.name));
+  return assemble(model, std::move(kept), std::move(gaps), options);
 }
 
 }  // namespace exofit::cadgen::detail

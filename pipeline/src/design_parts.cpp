@@ -26,6 +26,21 @@ Result<StageKey> partsKey(StageContext& c) {
   return key;
 }
 
+namespace {
+
+// Which parts were taken whole from the cache and which were built.
+std::string reuseNote(const PartDesignNotes& n) {
+  if (n.partsReused == 0) return fmt::format("{} parts built", n.partsBuilt);
+  std::string built;
+  for (const std::string& name : n.builtNames) built += (built.empty() ? "" : ", ") + name;
+  return fmt::format("{} part{} taken from .cache (what {} made from is unchanged), {} built{}",
+                     n.partsReused, n.partsReused == 1 ? "" : "s",
+                     n.partsReused == 1 ? "it is" : "they are", n.partsBuilt,
+                     built.empty() ? "" : " (" + built + ")");
+}
+
+}  // namespace
+
 Result<StageOutput> runPartsStage(StageContext& c) {
   auto params = io::readParams(c.outDir / kParamsFile);
   if (!params) return std::unexpected(params.error());
@@ -44,12 +59,17 @@ Result<StageOutput> runPartsStage(StageContext& c) {
   options.scanKey = fmt::format("{} {} {}", c.build, c.scanSha256,
                                 c.options.units ? unitName(*c.options.units) : "auto");
   std::error_code ec;
-  if (!c.options.useCache)  // every closed skin kept so far (designParts names them skin-*.bin)
+  if (!c.options.useCache) {
+    // Every closed skin kept so far and the parts built on them (designParts names them
+    // skin-*.bin and parts-*/).
+    std::vector<fs::path> kept;
     for (auto it = fs::directory_iterator(options.skinCacheDir, ec);
          !ec && it != fs::directory_iterator(); it.increment(ec))
       if (const std::string name = it->path().filename().string();
-          name.starts_with("skin-") && name.ends_with(".bin"))
-        fs::remove(it->path(), ec);
+          (name.starts_with("skin-") && name.ends_with(".bin")) || name.starts_with("parts-"))
+        kept.push_back(it->path());
+    for (const fs::path& p : kept) fs::remove_all(p, ec);
+  }
   // A re-run must not leave parts of an earlier design beside the new ones.
   fs::remove_all(c.outDir / kPartsDir, ec);
   PartDesignNotes notes;
@@ -101,11 +121,11 @@ Result<StageOutput> runPartsStage(StageContext& c) {
                 message + "; parts.json and report.html give every cause");
   }
   out.note = fmt::format(
-      "{} parts, every one through the print gate; skin: {}{}; skin distances at {} lattice "
-      "nodes read from .cache, {} computed",
+      "{} parts, every one through the print gate; skin: {}{}; {}; skin distances at {} "
+      "lattice nodes read from .cache, {} computed",
       set->manifest.parts.size(), set->manifest.skinMethod,
       notes.skinsRead > 0 && notes.skinsClosed == 0 ? " (read from .cache, not closed again)" : "",
-      notes.nodesRead, notes.nodesComputed);
+      reuseNote(notes), notes.nodesRead, notes.nodesComputed);
   return out;
 }
 

@@ -5,8 +5,10 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <mutex>
 #include <system_error>
 
+#include "exofit/io/file_hash.h"
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/parts_json.h"
 #include "exofit/io/threemf_assembly.h"
@@ -81,6 +83,53 @@ Status keepNodes(const cadgen::SkinSurface& skin, const cadgen::SkinSurfaceOptio
   return detail::writeNodeCache(nodesFile(o, so), skinKey(o.scanKey, so), skin.nodes());
 }
 
+// The parts built on one kept skin, one file per part: `DIR/.cache/parts-CLOSURE/NAME.bin`,
+// under the SHA-256 of the skin's key and the part's recipe.
+class CachedParts final : public cadgen::PartMemo {
+ public:
+  CachedParts(fs::path dir, std::string skinKey)
+      : dir_(std::move(dir)), skinKey_(std::move(skinKey)) {}
+  std::optional<cadgen::KeptPart> find(const std::string& name,
+                                       const std::string& recipe) override {
+    std::optional<cadgen::KeptPart> kept = detail::readPartCache(file(name), key(recipe));
+    const std::lock_guard lock(mutex_);
+    (kept ? reused_ : built_).push_back(name);
+    return kept;
+  }
+  Status keep(const std::string& name, const std::string& recipe,
+              const cadgen::KeptPart& part) override {
+    return detail::writePartCache(file(name), key(recipe), part);
+  }
+  // The parts found, and those not found (so built), in the order asked.
+  const std::vector<std::string>& reused() const { return reused_; }
+  const std::vector<std::string>& built() const { return built_; }
+
+ private:
+  fs::path file(const std::string& name) const { return dir_ / (name + ".bin"); }
+  std::string key(const std::string& recipe) const {
+    return io::sha256Hex(skinKey_ + "\n" + recipe);
+  }
+  fs::path dir_;
+  std::string skinKey_;
+  std::mutex mutex_;
+  std::vector<std::string> reused_, built_;
+};
+
+// The part set on `skin`, with the parts kept beside it when there is a cache.
+Result<cadgen::PartSet> partsOn(const cadgen::SkinSurface& skin,
+                                const cadgen::SkinSurfaceOptions& so,
+                                const cadgen::PartLayout& layout, const PartDesignOptions& o,
+                                const ProgressCallback& progress, PartDesignNotes& notes) {
+  if (o.skinCacheDir.empty()) return cadgen::generateParts(skin, layout, o.cadgen, progress);
+  CachedParts memo(o.skinCacheDir / fmt::format("parts-{}", closureName(so.closure)),
+                   skinKey(o.scanKey, so));
+  Result<cadgen::PartSet> set = cadgen::generateParts(skin, layout, o.cadgen, progress, &memo);
+  notes.partsReused += int(memo.reused().size());
+  notes.partsBuilt += int(memo.built().size());
+  notes.builtNames.insert(notes.builtNames.end(), memo.built().begin(), memo.built().end());
+  return set;
+}
+
 std::string failedNames(const PartsManifest& m) {
   std::vector<std::string> names;
   for (const std::string& f : m.failures) {
@@ -98,7 +147,7 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
   PartDesignNotes notes;
   Result<cadgen::SkinSurface> skin = closedSkin(scanMm, o.skin, o, progress, notes);
   if (!skin) return std::unexpected(skin.error());
-  Result<cadgen::PartSet> set = cadgen::generateParts(*skin, layout, o.cadgen, progress);
+  Result<cadgen::PartSet> set = partsOn(*skin, o.skin, layout, o, progress, notes);
   if (set)
     if (Status s = keepNodes(*skin, o.skin, o, notes); !s) return std::unexpected(s.error());
   // A filled scan is the scan itself wherever it had skin and is closed in seconds; the wrap
@@ -113,7 +162,7 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
     wrapOptions.closure = cadgen::SkinClosure::AlphaWrap;
     Result<cadgen::SkinSurface> wrapped = closedSkin(scanMm, wrapOptions, o, progress, notes);
     if (!wrapped) return std::unexpected(wrapped.error());
-    Result<cadgen::PartSet> again = cadgen::generateParts(*wrapped, layout, o.cadgen, progress);
+    Result<cadgen::PartSet> again = partsOn(*wrapped, wrapOptions, layout, o, progress, notes);
     if (!again) return std::unexpected(again.error());
     if (Status s = keepNodes(*wrapped, wrapOptions, o, notes); !s)
       return std::unexpected(s.error());

@@ -27,6 +27,7 @@ namespace {
 
 constexpr std::string_view kMagic = "exofit-skin-cache 1\n";
 constexpr std::string_view kNodesMagic = "exofit-skin-nodes 1\n";
+constexpr std::string_view kPartMagic = "exofit-part-cache 1\n";
 
 static_assert(std::endian::native == std::endian::little,
               "the skin cache stores little-endian numbers as the machine has them");
@@ -105,6 +106,120 @@ using MaskWords = std::array<std::uint64_t, kMaskWords>;
 constexpr std::size_t kMaskOffset = sizeof(double) + 3 * sizeof(std::int32_t);
 constexpr std::size_t kBlockHeadBytes = kMaskOffset + sizeof(MaskWords);
 
+// A mesh's vertices (float64) and faces (int32), as the machine holds them.
+std::string meshBytes(const Mesh& mesh) {
+  const std::size_t vertexBytes = std::size_t(mesh.vertexCount()) * 3 * sizeof(double);
+  const std::size_t faceBytes = std::size_t(mesh.faceCount()) * 3 * sizeof(int);
+  std::string payload(vertexBytes + faceBytes, '\0');
+  std::memcpy(payload.data(), mesh.vertices.data(), vertexBytes);
+  std::memcpy(payload.data() + vertexBytes, mesh.faces.data(), faceBytes);
+  return payload;
+}
+
+// The mesh of `nv` vertices and `nf` faces in `payload`; nullopt when the sizes disagree or a
+// face names a vertex that is not there.
+std::optional<Mesh> meshFrom(std::string_view payload, long long nv, long long nf) {
+  const std::size_t vertexBytes = std::size_t(nv) * 3 * sizeof(double);
+  const std::size_t faceBytes = std::size_t(nf) * 3 * sizeof(int);
+  if (nv <= 0 || nf <= 0 || payload.size() != vertexBytes + faceBytes) return std::nullopt;
+  Mesh mesh;
+  mesh.vertices.resize(nv, 3);
+  mesh.faces.resize(nf, 3);
+  std::memcpy(mesh.vertices.data(), payload.data(), vertexBytes);
+  std::memcpy(mesh.faces.data(), payload.data() + vertexBytes, faceBytes);
+  if (mesh.faces.minCoeff() < 0 || mesh.faces.maxCoeff() >= nv) return std::nullopt;
+  return mesh;
+}
+
+// Numbers are written with 17 significant digits (nlohmann), so they read back bit for bit; a
+// value that is not finite is written as null, does not read back, and the part is built again.
+json optionalJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+std::optional<double> optionalFrom(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  return j.get<double>();
+}
+
+json gateJson(const GateReport& g) {
+  json checks = json::array();
+  for (const GateCheck& c : g.checks)
+    checks.push_back({static_cast<int>(c.criterion), static_cast<int>(c.outcome), c.detail,
+                      optionalJson(c.measured), optionalJson(c.required)});
+  return {{"checks", checks},
+          {"counts",
+           {g.vertexCount, g.faceCount, g.boundaryEdges, g.nonManifoldEdges, g.nonManifoldVertices,
+            g.inconsistentEdges, g.selfIntersectingPairs, g.components, g.thinFaces}},
+          {"area", g.areaMm2},
+          {"volume", optionalJson(g.volumeMm3)},
+          {"min_wall", optionalJson(g.minWallMm)},
+          {"thinnest", optionalJson(g.thinnestMm)},
+          {"bounds",
+           {g.boundsMm.min().x(), g.boundsMm.min().y(), g.boundsMm.min().z(), g.boundsMm.max().x(),
+            g.boundsMm.max().y(), g.boundsMm.max().z()}}};
+}
+
+GateReport gateFrom(const json& j) {
+  GateReport g;
+  for (const json& c : j.at("checks")) {
+    const int criterion = c.at(0).get<int>(), outcome = c.at(1).get<int>();
+    if (criterion < 0 || criterion >= int(std::size(kAllGateCriteria)) || outcome < 0 ||
+        outcome > static_cast<int>(CheckOutcome::Skipped))
+      throw std::out_of_range("gate check");
+    g.checks.push_back({static_cast<GateCriterion>(criterion), static_cast<CheckOutcome>(outcome),
+                        c.at(2).get<std::string>(), optionalFrom(c.at(3)), optionalFrom(c.at(4))});
+  }
+  const json& n = j.at("counts");
+  g.vertexCount = n.at(0).get<long long>();
+  g.faceCount = n.at(1).get<long long>();
+  g.boundaryEdges = n.at(2).get<long long>();
+  g.nonManifoldEdges = n.at(3).get<long long>();
+  g.nonManifoldVertices = n.at(4).get<long long>();
+  g.inconsistentEdges = n.at(5).get<long long>();
+  g.selfIntersectingPairs = n.at(6).get<long long>();
+  g.components = n.at(7).get<int>();
+  g.thinFaces = n.at(8).get<long long>();
+  g.areaMm2 = j.at("area").get<double>();
+  g.volumeMm3 = optionalFrom(j.at("volume"));
+  g.minWallMm = optionalFrom(j.at("min_wall"));
+  g.thinnestMm = optionalFrom(j.at("thinnest"));
+  const json& b = j.at("bounds");
+  g.boundsMm.min() =
+      Eigen::Vector3d(b.at(0).get<double>(), b.at(1).get<double>(), b.at(2).get<double>());
+  g.boundsMm.max() =
+      Eigen::Vector3d(b.at(3).get<double>(), b.at(4).get<double>(), b.at(5).get<double>());
+  return g;
+}
+
+json fitJson(const FitStatistics& f) {
+  return {f.targetGapMm,
+          f.toleranceMm,
+          f.requiredFraction,
+          f.innerAreaMm2,
+          f.meanMm,
+          f.p5Mm,
+          f.p95Mm,
+          f.minMm,
+          f.maxMm,
+          f.fractionWithinTolerance,
+          f.passed};
+}
+
+FitStatistics fitFrom(const json& j) {
+  FitStatistics f;
+  double* fields[] = {&f.targetGapMm,
+                      &f.toleranceMm,
+                      &f.requiredFraction,
+                      &f.innerAreaMm2,
+                      &f.meanMm,
+                      &f.p5Mm,
+                      &f.p95Mm,
+                      &f.minMm,
+                      &f.maxMm,
+                      &f.fractionWithinTolerance};
+  for (std::size_t k = 0; k < std::size(fields); ++k) *fields[k] = j.at(k).get<double>();
+  f.passed = j.at(std::size(fields)).get<bool>();
+  return f;
+}
+
 }  // namespace
 
 std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std::string& key) {
@@ -114,19 +229,11 @@ std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std
   if (!framed) return std::nullopt;
   const json& header = framed->header;
   try {
-    const long long nv = header.at("vertices").get<long long>();
-    const long long nf = header.at("faces").get<long long>();
-    const std::string_view payload = framed->payload;
-    const std::size_t vertexBytes = std::size_t(nv) * 3 * sizeof(double);
-    const std::size_t faceBytes = std::size_t(nf) * 3 * sizeof(int);
-    if (nv <= 0 || nf <= 0 || payload.size() != vertexBytes + faceBytes) return std::nullopt;
-    Mesh mesh;
-    mesh.vertices.resize(nv, 3);
-    mesh.faces.resize(nf, 3);
-    std::memcpy(mesh.vertices.data(), payload.data(), vertexBytes);
-    std::memcpy(mesh.faces.data(), payload.data() + vertexBytes, faceBytes);
+    std::optional<Mesh> mesh = meshFrom(framed->payload, header.at("vertices").get<long long>(),
+                                        header.at("faces").get<long long>());
+    if (!mesh) return std::nullopt;
     Result<cadgen::SkinSurface> skin =
-        cadgen::skinSurfaceFromClosedMesh(std::move(mesh), reportFrom(header.at("report")));
+        cadgen::skinSurfaceFromClosedMesh(std::move(*mesh), reportFrom(header.at("report")));
     if (!skin) return std::nullopt;
     return std::move(*skin);
   } catch (const json::exception&) {
@@ -137,11 +244,7 @@ std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std
 Status writeSkinCache(const fs::path& path, const std::string& key,
                       const cadgen::SkinSurface& skin) {
   const Mesh& mesh = skin.mesh();
-  const std::size_t vertexBytes = std::size_t(mesh.vertexCount()) * 3 * sizeof(double);
-  const std::size_t faceBytes = std::size_t(mesh.faceCount()) * 3 * sizeof(int);
-  std::string payload(vertexBytes + faceBytes, '\0');
-  std::memcpy(payload.data(), mesh.vertices.data(), vertexBytes);
-  std::memcpy(payload.data() + vertexBytes, mesh.faces.data(), faceBytes);
+  const std::string payload = meshBytes(mesh);
   return writeFramed(path, kMagic,
                      {{"key", key},
                       {"vertices", mesh.vertexCount()},
@@ -214,6 +317,36 @@ Status writeNodeCache(const fs::path& path, const std::string& key,
       if (!std::isnan(b.values[s])) put(&b.values[s], sizeof(float));
   });
   return writeFramed(path, kNodesMagic, {{"key", key}, {"blocks", count}}, payload);
+}
+
+std::optional<cadgen::KeptPart> readPartCache(const fs::path& path, const std::string& key) {
+  const std::optional<std::string> bytes = readFileText(path);
+  if (!bytes) return std::nullopt;
+  const std::optional<Framed> framed = readFramed(*bytes, kPartMagic, key);
+  if (!framed) return std::nullopt;
+  const json& header = framed->header;
+  try {
+    std::optional<Mesh> mesh = meshFrom(framed->payload, header.at("vertices").get<long long>(),
+                                        header.at("faces").get<long long>());
+    if (!mesh) return std::nullopt;
+    cadgen::KeptPart part;
+    part.mesh = std::move(*mesh);
+    part.gate = gateFrom(header.at("gate"));
+    if (const json& fit = header.at("fit"); !fit.is_null()) part.fit = fitFrom(fit);
+    return part;
+  } catch (const std::exception&) {
+    return std::nullopt;  // a header without the fields this version writes
+  }
+}
+
+Status writePartCache(const fs::path& path, const std::string& key, const cadgen::KeptPart& part) {
+  return writeFramed(path, kPartMagic,
+                     {{"key", key},
+                      {"vertices", part.mesh.vertexCount()},
+                      {"faces", part.mesh.faceCount()},
+                      {"gate", gateJson(part.gate)},
+                      {"fit", part.fit ? fitJson(*part.fit) : json(nullptr)}},
+                     meshBytes(part.mesh));
 }
 
 }  // namespace exofit::pipeline::detail

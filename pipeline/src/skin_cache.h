@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/cadgen/skin_surface.h"
 #include "exofit/core/error.h"
 
@@ -41,5 +42,18 @@ long long readNodeCache(const std::filesystem::path& path, const std::string& ke
 // Stores every block of `store` at `path` under `key`, atomically. Errors: OutputWriteFailed.
 Status writeNodeCache(const std::filesystem::path& path, const std::string& key,
                       const cadgen::SkinNodeStore& store);
+
+// A part built on a kept skin (cadgen::PartMemo), stored as `DIR/.cache/parts-CLOSURE/NAME.bin`
+// under the SHA-256 of the skin's key and the part's recipe: a text header (key, counts, the
+// gate report and fit statistics, the payload's SHA-256), then the mesh's vertices as float64
+// and faces as int32, as the skin's file. A re-run after an override takes every part whose
+// recipe the override left alone from here (moving P8: seven of nine).
+// The part stored at `path` under `key`; nullopt when missing, of another key, or not whole.
+std::optional<cadgen::KeptPart> readPartCache(const std::filesystem::path& path,
+                                              const std::string& key);
+
+// Stores `part` at `path` under `key`, atomically. Errors: OutputWriteFailed.
+Status writePartCache(const std::filesystem::path& path, const std::string& key,
+                      const cadgen::KeptPart& part);
 
 }  // namespace exofit::pipeline::detail

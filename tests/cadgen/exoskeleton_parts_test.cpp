@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numbers>
 
 #include "cylinder_fit.h"
@@ -200,6 +201,104 @@ TEST_F(ExoskeletonParts, OnlyPartsBuildsTheNamedPartsAloneAndRefusesAnUnknownNam
   EXPECT_EQ(none.error().code, ErrorCode::InvalidArgument);
   EXPECT_NE(none.error().message.find("elbow_pad"), std::string::npos) << none.error().message;
   EXPECT_NE(none.error().message.find("shoulder_link"), std::string::npos) << none.error().message;
+}
+
+// A memo that hands every part back without meshing it (a tetrahedron) and records the recipe
+// each part was asked for under; optionally it keeps the parts it is given, as exofit design's
+// cache does.
+class RecordingMemo : public PartMemo {
+ public:
+  explicit RecordingMemo(bool buildAll) : buildAll_(buildAll) {}
+  std::optional<KeptPart> find(const std::string& name, const std::string& recipe) override {
+    const std::lock_guard lock(mutex_);
+    recipes[name] = recipe;
+    if (const auto it = kept.find(recipe); it != kept.end()) return it->second;
+    if (buildAll_) return std::nullopt;
+    KeptPart stand;
+    stand.mesh.vertices.resize(4, 3);
+    stand.mesh.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+    stand.mesh.faces.resize(4, 3);
+    stand.mesh.faces << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+    return stand;
+  }
+  Status keep(const std::string&, const std::string& recipe, const KeptPart& part) override {
+    const std::lock_guard lock(mutex_);
+    kept[recipe] = part;
+    return {};
+  }
+  std::map<std::string, std::string> recipes;
+  std::map<std::string, KeptPart> kept;
+
+ private:
+  bool buildAll_;
+  std::mutex mutex_;
+};
+
+std::vector<std::string> changedParts(const std::map<std::string, std::string>& a,
+                                      const std::map<std::string, std::string>& b) {
+  std::vector<std::string> changed;
+  for (const auto& [name, recipe] : a)
+    if (!b.contains(name) || b.at(name) != recipe) changed.push_back(name);
+  return changed;
+}
+
+// A part's recipe (the kinds and captured values of its terms, its box and records, the options
+// that realise it) changes with what the part is made from, and only then: moving the wrist
+// centre reaches the forearm link and the bracelet alone; moving A1 every part that stands on
+// the links' floor over the back plate, but not the ring clamps, which are the ring alone.
+TEST_F(ExoskeletonParts, APartsRecipeChangesWithWhatItIsMadeFromAndOnlyThen) {
+  const auto recipesOf = [&](const PartLayout& layout, const CadgenOptions& o) {
+    RecordingMemo memo(false);
+    Result<PartSet> set = generateParts(*skin_, layout, o, {}, &memo);
+    EXPECT_TRUE(set) << set.error().message;
+    return memo.recipes;
+  };
+  const CadgenOptions o{.voxelMm = 1.0};
+  const auto base = recipesOf(subject_->layout, o);
+  ASSERT_EQ(base.size(), serialPartNames().size());
+  EXPECT_TRUE(changedParts(base, recipesOf(subject_->layout, o)).empty());
+
+  PartLayout wrist = subject_->layout;
+  const Eigen::Vector3d forearm = (wrist.joints.wristMm - wrist.joints.elbowMm).normalized();
+  wrist.joints.wristMm += 10.0 * forearm;
+  EXPECT_EQ(changedParts(base, recipesOf(wrist, o)),
+            (std::vector<std::string>{"forearm_link", "wrist_bracelet"}));
+
+  PartLayout a1 = subject_->layout;
+  a1.axes.a1.pointMm += Eigen::Vector3d(0.0, 0.0, 5.0);
+  EXPECT_EQ(changedParts(base, recipesOf(a1, o)),
+            (std::vector<std::string>{"back_plate", "clavicle_link", "forearm_link", "inner_ring",
+                                      "shoulder_link", "upper_arm_link"}));
+
+  // An option every part is realised with reaches every part.
+  CadgenOptions thicker = o;
+  thicker.thicknessMm += 0.5;
+  EXPECT_EQ(changedParts(base, recipesOf(subject_->layout, thicker)).size(), base.size());
+}
+
+// A part kept under its recipe comes back as it was built: the set built through a memo, then
+// taken from it, is the set built without one.
+TEST_F(ExoskeletonParts, APartTakenFromTheMemoIsThePartBuilt) {
+  RecordingMemo memo(true);
+  const CadgenOptions o{.voxelMm = 1.0, .onlyParts = {"outer_ring_clamp", "wrist_bracelet"}};
+  Result<PartSet> built = generateParts(*skin_, subject_->layout, o, {}, &memo);
+  ASSERT_TRUE(built) << built.error().message;
+  ASSERT_EQ(memo.kept.size(), 2u);
+  Result<PartSet> again = generateParts(*skin_, subject_->layout, o, {}, &memo);
+  ASSERT_TRUE(again) << again.error().message;
+  ASSERT_EQ(again->parts.size(), 2u);
+  for (const GeneratedPart& part : again->parts) {
+    const auto same = std::find_if(set_->parts.begin(), set_->parts.end(), [&](const auto& p) {
+      return p.record.name == part.record.name;
+    });
+    ASSERT_NE(same, set_->parts.end());
+    EXPECT_TRUE(part.mesh.vertices == same->mesh.vertices) << part.record.name;
+    EXPECT_TRUE(part.mesh.faces == same->mesh.faces) << part.record.name;
+    EXPECT_EQ(part.record.volumeCm3, same->record.volumeCm3) << part.record.name;
+    EXPECT_EQ(part.record.gate.minWallMm, same->record.gate.minWallMm) << part.record.name;
+    EXPECT_EQ(part.record.fit.has_value(), same->record.fit.has_value()) << part.record.name;
+    EXPECT_EQ(part.record.notes, same->record.notes) << part.record.name;
+  }
 }
 
 // The forearm cuff and the wrist bracelet stay on the forearm when another body part lies beside

@@ -213,9 +213,9 @@ TEST(DesignCli, OverrideMovesOneLandmarkAndWhatDependsOnIt) {
 }
 
 // The closed skin depends on the scan only: a re-run after an override reads it back from
-// .cache/skin-auto.bin (and the skin distances at lattice nodes from skin-auto.nodes.bin), and
-// the parts built on it are the bytes a run that closes the scan afresh
-// (--no-cache, another folder) writes.
+// .cache/skin-auto.bin (and the skin distances at lattice nodes from skin-auto.nodes.bin), takes
+// the parts the override does not reach from .cache/parts-auto/, and the parts are the bytes a
+// run that closes the scan afresh and builds every part (--no-cache, another folder) writes.
 TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   const auto scans = samples();
   ASSERT_FALSE(scans.empty());
@@ -249,6 +249,15 @@ TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
     EXPECT_NE(partsNote.find("read from .cache"), std::string::npos) << partsNote;
     // The skin distances the first run's parts needed were read back, not asked again.
     EXPECT_EQ(partsNote.find("at 0 lattice nodes read"), std::string::npos) << partsNote;
+    // The parts P8 does not reach were taken whole from the cache; those it reaches were built
+    // (and below, every part is the part a run without the cache builds).
+    const std::size_t built = partsNote.find(" built (");
+    ASSERT_NE(partsNote.find("taken from .cache"), std::string::npos) << partsNote;
+    ASSERT_NE(built, std::string::npos) << partsNote;
+    const std::string builtNames = partsNote.substr(built, partsNote.find(')', built) - built);
+    EXPECT_NE(builtNames.find("wrist_bracelet"), std::string::npos) << partsNote;
+    EXPECT_NE(builtNames.find("forearm_link"), std::string::npos) << partsNote;
+    EXPECT_EQ(builtNames.find("back_plate"), std::string::npos) << partsNote;
   }
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / ".cache" / "skin-auto.nodes.bin"));
   // Read, not rewritten (a write replaces the file).

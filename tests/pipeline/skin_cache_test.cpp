@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 
+#include "exofit/cadgen/part_gate.h"
 #include "test_files.h"
 #include "test_meshes.h"
 
@@ -125,6 +128,72 @@ TEST(SkinCache, NodeDistancesReadBackBitForBitAndSpareTheSkinItsQueries) {
     for (double y = -35.0; y <= 35.0; y += 4.1)
       EXPECT_EQ(field.signedDistanceMm({x, y, 1.3}), values[k++]) << x << " " << y;
   EXPECT_EQ(field.exactQueries(), 0) << "every node came from the file";
+}
+
+// A part kept between runs reads back as it was stored: the mesh bit for bit and every figure of
+// its gate report and fit statistics (doubles with 17 significant digits); under another key,
+// truncated or with a flipped byte it is a miss, and so is a figure that is not finite (written
+// as null), so the part is built again rather than read wrong.
+TEST(SkinCache, APartReadsBackWithItsGateAndFitBitForBit) {
+  test::TempDir dir("exofit_part_cache");
+  const fs::path file = dir.path() / ".cache" / "parts-auto" / "ring.bin";
+  cadgen::KeptPart part;
+  part.mesh = test::uvSphere(20.0, 16, 32);
+  part.mesh.vertices.col(0) *= 1.0 / 3.0;  // digits that do not end early
+  part.gate = cadgen::gatePart(part.mesh, {.minWallMm = 3.0, .printerResolutionMm = 0.4});
+  ASSERT_FALSE(part.gate.checks.empty());
+  ASSERT_TRUE(part.gate.volumeMm3);
+  part.fit = FitStatistics{.targetGapMm = 2.0,
+                           .innerAreaMm2 = 1234.5678901234567,
+                           .meanMm = 2.0 / 3.0,
+                           .p5Mm = 1.7,
+                           .p95Mm = 2.2,
+                           .minMm = -0.1,
+                           .maxMm = 4.0,
+                           .fractionWithinTolerance = 0.9512345,
+                           .passed = true};
+  ASSERT_TRUE(writePartCache(file, "key-1", part));
+  const std::optional<cadgen::KeptPart> back = readPartCache(file, "key-1");
+  ASSERT_TRUE(back);
+  EXPECT_TRUE(back->mesh.vertices == part.mesh.vertices);
+  EXPECT_TRUE(back->mesh.faces == part.mesh.faces);
+  const GateReport &g = back->gate, &h = part.gate;
+  ASSERT_EQ(g.checks.size(), h.checks.size());
+  for (std::size_t k = 0; k < g.checks.size(); ++k) {
+    EXPECT_EQ(g.checks[k].criterion, h.checks[k].criterion);
+    EXPECT_EQ(g.checks[k].outcome, h.checks[k].outcome);
+    EXPECT_EQ(g.checks[k].detail, h.checks[k].detail);
+    EXPECT_EQ(g.checks[k].measured, h.checks[k].measured);
+    EXPECT_EQ(g.checks[k].required, h.checks[k].required);
+  }
+  EXPECT_EQ(g.vertexCount, h.vertexCount);
+  EXPECT_EQ(g.faceCount, h.faceCount);
+  EXPECT_EQ(g.components, h.components);
+  EXPECT_EQ(g.thinFaces, h.thinFaces);
+  EXPECT_EQ(g.areaMm2, h.areaMm2);
+  EXPECT_EQ(g.volumeMm3, h.volumeMm3);
+  EXPECT_EQ(g.minWallMm, h.minWallMm);
+  EXPECT_EQ(g.thinnestMm, h.thinnestMm);
+  EXPECT_TRUE(g.boundsMm.min() == h.boundsMm.min() && g.boundsMm.max() == h.boundsMm.max());
+  ASSERT_TRUE(back->fit);
+  EXPECT_EQ(back->fit->innerAreaMm2, part.fit->innerAreaMm2);
+  EXPECT_EQ(back->fit->meanMm, part.fit->meanMm);
+  EXPECT_EQ(back->fit->fractionWithinTolerance, part.fit->fractionWithinTolerance);
+  EXPECT_EQ(back->fit->passed, part.fit->passed);
+
+  EXPECT_FALSE(readPartCache(file, "key-2")) << "another key";
+  const std::string bytes = bytesOf(file);
+  writeBytes(file, bytes.substr(0, bytes.size() - 100));
+  EXPECT_FALSE(readPartCache(file, "key-1")) << "truncated";
+  std::string flipped = bytes;
+  flipped[flipped.size() - 11] ^= 0x04;
+  writeBytes(file, flipped);
+  EXPECT_FALSE(readPartCache(file, "key-1")) << "flipped byte";
+
+  cadgen::KeptPart odd = part;
+  odd.gate.areaMm2 = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(writePartCache(file, "key-1", odd));
+  EXPECT_FALSE(readPartCache(file, "key-1")) << "a figure that is not finite";
 }
 
 }  // namespace

@@ -91,6 +91,27 @@ struct PartSet {
   PartsManifest manifest = {};  // everything but file names (the writer fills them)
 };
 
+// A part as kept between runs: what realising it made and measured (its name, role, bores and
+// notes come from its model).
+struct KeptPart {
+  Mesh mesh = {};
+  GateReport gate = {};
+  std::optional<FitStatistics> fit = {};
+};
+
+// Parts built before, found by their recipe: everything a part is made from but the skin (the
+// kind and every captured value of each of its terms, its box, its records and the options
+// that realise it), so one memo serves one skin. generateParts asks it before building a part
+// and gives it each part it builds (not when gap maps are asked for); it calls it from several
+// threads at once, for different parts. `exofit design` keeps the parts in its cache, so a
+// re-run after an override rebuilds only the parts the override reaches.
+class PartMemo {
+ public:
+  virtual ~PartMemo() = default;
+  virtual std::optional<KeptPart> find(const std::string& name, const std::string& recipe) = 0;
+  virtual Status keep(const std::string& name, const std::string& recipe, const KeptPart& part) = 0;
+};
+
 // The names of the serial device's parts, in the order generateParts builds them.
 const std::vector<std::string>& serialPartNames();
 
@@ -98,10 +119,11 @@ const std::vector<std::string>& serialPartNames();
 // (with its report) so the caller can report it, and is listed in manifest.failures.
 // Errors: InvalidParameters (a bearing that does not fit, no ring position), InvalidArgument (a
 // name in options.onlyParts that is not a part of the set), LandmarkNotFound
-// (an axis that does not meet the skin where its joint must sit), and meshing errors.
+// (an axis that does not meet the skin where its joint must sit), meshing errors, and the
+// memo's when it cannot keep a part.
 Result<PartSet> generateParts(const SkinSurface& skin, const PartLayout& layout,
                               const CadgenOptions& options = {},
-                              const ProgressCallback& progress = {});
+                              const ProgressCallback& progress = {}, PartMemo* memo = nullptr);
 
 // The scissors mechanism's links and mounts alone (`exofit ssm --out`): meshed at `voxelMm` in
 // the mechanism frame at `pose`, gated (wall = design.minWallMm), and checked for interference

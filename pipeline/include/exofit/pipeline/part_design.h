@@ -5,6 +5,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/core/error.h"
@@ -19,7 +21,9 @@ struct PartDesignOptions {
   cadgen::CadgenOptions cadgen = {};     // g, w, voxel, bearing, material, shoulder kind, sizes
   // When set, each closed skin is kept in this folder between runs (exofit design: DIR/.cache)
   // under a key made of `scanKey` (what the scan is: its digest, unit, the exofit build) and
-  // the closure options, and read back bit-identical when the key matches.
+  // the closure options, and read back bit-identical when the key matches; so are the skin's
+  // distances at lattice nodes and every part built on it (cadgen::PartMemo), each part under
+  // its recipe, so that a re-run builds only the parts whose inputs changed.
   std::filesystem::path skinCacheDir = {};
   std::string scanKey = {};
 };
@@ -33,6 +37,11 @@ struct PartDesignNotes {
   // Skin distances at lattice nodes read back from skinCacheDir, and asked of the skin.
   long long nodesRead = 0;
   long long nodesComputed = 0;
+  // Parts taken whole from skinCacheDir (their recipe unchanged since they were built there),
+  // and parts built.
+  int partsReused = 0;
+  int partsBuilt = 0;
+  std::vector<std::string> builtNames = {};  // in the order they were asked for
 };
 
 // Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
