@@ -18,9 +18,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <numeric>
 #include <queue>
+#include <type_traits>
 
 #include "image_analysis.h"
 #include "mesh_queries.h"
@@ -898,6 +901,134 @@ Result<BodyAnalysis> analyseBody(const Mesh& scan, const LandmarkOptions& option
     return withSample(refinedOnTrunk(std::move(*best)));
   }
   return first;  // every axis failed: the error of the most likely one
+}
+
+namespace {
+
+constexpr std::string_view kBodyMagic = "exofit body analysis 1\n";
+
+// FNV-1a over the sample's numbers: the same scan and spacing give the same sample, so this only
+// tells a sample made otherwise (another scan, another sampling) from the one kept.
+std::uint64_t sampleChecksum(const SurfaceSample& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ b[k]) * 1099511628211ull;
+  };
+  mix(s.points.data(), std::size_t(s.points.size()) * sizeof(double));
+  mix(s.normals.data(), std::size_t(s.normals.size()) * sizeof(double));
+  mix(s.area.data(), s.area.size() * sizeof(double));
+  mix(&s.spacingMm, sizeof(double));
+  return h;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void put(const Eigen::Vector3d& v) { put(v.x()), put(v.y()), put(v.z()); }
+  void put(const std::string& text) {
+    put(std::uint64_t(text.size()));
+    bytes += text;
+  }
+  template <class T>
+  void putAll(const std::vector<T>& values) {
+    put(std::uint64_t(values.size()));
+    for (const T& v : values) put(v);
+  }
+  std::string bytes;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view bytes) : rest_(bytes) {}
+  template <class T>
+  bool get(T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (rest_.size() < sizeof(T)) return false;
+    std::memcpy(&v, rest_.data(), sizeof(T));
+    rest_.remove_prefix(sizeof(T));
+    return true;
+  }
+  bool get(Eigen::Vector3d& v) { return get(v.x()) && get(v.y()) && get(v.z()); }
+  bool get(std::string& text) {
+    std::uint64_t n = 0;
+    if (!get(n) || rest_.size() < n) return false;
+    text.assign(rest_.data(), std::size_t(n));
+    rest_.remove_prefix(std::size_t(n));
+    return true;
+  }
+  template <class T>
+  bool getAll(std::vector<T>& values) {
+    std::uint64_t n = 0;
+    if (!get(n) || n > rest_.size()) return false;  // every value takes at least a byte
+    values.resize(std::size_t(n));
+    for (T& v : values)
+      if (!get(v)) return false;
+    return true;
+  }
+  bool done() const { return rest_.empty(); }
+
+ private:
+  std::string_view rest_;
+};
+
+}  // namespace
+
+std::string encodeBodyAnalysis(const BodyAnalysis& b) {
+  Writer w;
+  w.bytes = kBodyMagic;
+  w.put(sampleChecksum(b.sample));
+  w.putAll(b.part);
+  w.put(b.up), w.put(b.anterior), w.put(b.right), w.put(b.originMm);
+  w.put(std::int32_t(b.side));
+  w.put(b.confidence), w.put(b.postureScore);
+  w.putAll(b.notes);
+  const ArmSkeleton& a = b.arm;
+  w.putAll(a.samples);
+  w.putAll(a.centreline);
+  w.putAll(a.centrelineArc);
+  w.put(a.root), w.put(a.upperDir), w.put(a.upperPoint), w.put(a.foreDir), w.put(a.forePoint),
+      w.put(a.elbow);
+  w.put(a.upperLengthMm), w.put(a.lengthMm), w.put(a.flexionRad), w.put(a.areaMm2);
+  w.put(b.symmetryResidualMm), w.put(b.trunkTopMm), w.put(b.trunkBottomMm);
+  w.put(std::uint8_t(b.hasNeck));
+  return std::move(w.bytes);
+}
+
+std::optional<BodyAnalysis> decodeBodyAnalysis(std::string_view bytes, const Mesh& scanMm,
+                                               const LandmarkOptions& options) {
+  if (!bytes.starts_with(kBodyMagic)) return std::nullopt;
+  Reader r(bytes.substr(kBodyMagic.size()));
+  BodyAnalysis b;
+  std::uint64_t checksum = 0;
+  std::int32_t side = 0;
+  std::uint8_t hasNeck = 0;
+  ArmSkeleton& a = b.arm;
+  const bool whole =
+      r.get(checksum) && r.getAll(b.part) && r.get(b.up) && r.get(b.anterior) && r.get(b.right) &&
+      r.get(b.originMm) && r.get(side) && r.get(b.confidence) && r.get(b.postureScore) &&
+      r.getAll(b.notes) && r.getAll(a.samples) && r.getAll(a.centreline) &&
+      r.getAll(a.centrelineArc) && r.get(a.root) && r.get(a.upperDir) && r.get(a.upperPoint) &&
+      r.get(a.foreDir) && r.get(a.forePoint) && r.get(a.elbow) && r.get(a.upperLengthMm) &&
+      r.get(a.lengthMm) && r.get(a.flexionRad) && r.get(a.areaMm2) && r.get(b.symmetryResidualMm) &&
+      r.get(b.trunkTopMm) && r.get(b.trunkBottomMm) && r.get(hasNeck) && r.done();
+  if (!whole || (side != std::int32_t(Side::Right) && side != std::int32_t(Side::Left)) ||
+      hasNeck > 1)
+    return std::nullopt;
+  b.side = static_cast<Side>(side);
+  b.hasNeck = hasNeck == 1;
+  b.sample = sampleSurface(scanMm, options.sampleSpacingMm);
+  if (sampleChecksum(b.sample) != checksum || b.part.size() != std::size_t(b.sample.size()))
+    return std::nullopt;
+  for (Part p : b.part)
+    if (p != Part::Trunk && p != Part::Arm && p != Part::OtherLimb) return std::nullopt;
+  for (int k : a.samples)
+    if (k < 0 || k >= b.sample.size()) return std::nullopt;
+  return b;
 }
 
 }  // namespace exofit::landmarks::detail

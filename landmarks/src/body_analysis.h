@@ -4,7 +4,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "exofit/core/anatomy.h"
@@ -57,5 +59,14 @@ struct BodyAnalysis {
 // the frame instead. Errors: NotABody, LandmarkNotFound (no arm in the scan posture),
 // SideMismatch (the forced side is not the posed arm).
 Result<BodyAnalysis> analyseBody(const Mesh& scanMm, const LandmarkOptions& options);
+
+// `body` as bytes to keep between runs, but its surface sample, which is made again from the scan
+// (sampleSurface, milliseconds) and checked against a checksum of the one it had.
+std::string encodeBodyAnalysis(const BodyAnalysis& body);
+
+// The analysis in `bytes` for `scanMm` sampled as `options` says; nullopt when the bytes are not
+// an encoding of this format, or the scan's sample is not the one the analysis was made on.
+std::optional<BodyAnalysis> decodeBodyAnalysis(std::string_view bytes, const Mesh& scanMm,
+                                               const LandmarkOptions& options);
 
 }  // namespace exofit::landmarks::detail

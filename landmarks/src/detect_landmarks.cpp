@@ -915,7 +915,7 @@ void parameterMeasures(Work& w) {
 Result<LandmarkDetection> detectLandmarks(const Mesh& scanMm, const LandmarkOptions& options,
                                           const LandmarkOverrides& overrides,
                                           const ProgressCallback& progress,
-                                          LandmarkDiagnostics* partial) {
+                                          LandmarkDiagnostics* partial, const BodyFrameMemo* memo) {
   const auto report = [&](std::string_view stage, double f) {
     if (progress) progress(stage, f);
   };
@@ -926,8 +926,15 @@ Result<LandmarkDetection> detectLandmarks(const Mesh& scanMm, const LandmarkOpti
   report("body frame", 0.0);
   LandmarkDetection out;
   out.result.options = options;
-  auto body = analyseBody(scanMm, options);
+  std::optional<std::string> kept;
+  if (memo && memo->read) kept = memo->read();
+  std::optional<BodyAnalysis> known =
+      kept ? decodeBodyAnalysis(*kept, scanMm, options) : std::nullopt;
+  Result<BodyAnalysis> body =
+      known ? Result<BodyAnalysis>(std::move(*known)) : analyseBody(scanMm, options);
   if (!body) return std::unexpected(body.error());
+  if (!known && memo && memo->keep)
+    if (Status s = memo->keep(encodeBodyAnalysis(*body)); !s) return std::unexpected(s.error());
   // Whatever happens below, the caller's `partial` gets the diagnostics gathered so far.
   struct Publish {
     LandmarkDiagnostics* target;

@@ -24,7 +24,8 @@ Result<LandmarkStageOutput> runLandmarkStage(const Mesh& scan, const LandmarkSta
   scaleToMillimetres(scanMm.vertices, out.unit.unit);
 
   LandmarkDiagnostics partial;
-  auto found = detectLandmarks(scanMm, options.detection, options.overrides, progress, &partial);
+  auto found = detectLandmarks(scanMm, options.detection, options.overrides, progress, &partial,
+                               &options.bodyFrame);
   if (!found) {
     if (options.pictures != DebugPictures::None) {
       auto pictures = renderDebugImages(scanMm, partial, std::nullopt);

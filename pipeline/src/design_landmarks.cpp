@@ -12,6 +12,7 @@
 #include "exofit/kinematics/parameter_derivation.h"
 #include "exofit/landmarks/landmark_stage.h"
 #include "exofit/pipeline/version.h"
+#include "skin_cache.h"
 
 namespace exofit::pipeline::detail {
 
@@ -50,6 +51,26 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
   stage.overrides = overrides;
   stage.pictures = landmarks::DebugPictures::Files;
   stage.debugDir = c.outDir / kLandmarkPicturesDir;
+  // The body frame depends on the scan and the detection options, not on the overrides: a
+  // re-run after an override reads it back instead of searching the mid-sagittal plane again.
+  StageKey frameKey("body frame");
+  frameKey.add("exofit", c.build).add("scan", c.scanSha256);
+  frameKey.add("units", c.options.units ? unitName(*c.options.units) : "auto");
+  frameKey.add("side", sideRequestName(c.options.side));
+  const std::string frameDigest = frameKey.digest();
+  const fs::path frameFile = c.outDir / ".cache" / "body-frame.bin";
+  constexpr std::string_view kFrameMagic = "exofit-body-frame 1\n";
+  bool frameRead = false, frameKept = false;
+  if (c.options.useCache)
+    stage.bodyFrame.read = [&] {
+      std::optional<std::string> bytes = readKeptBytes(frameFile, kFrameMagic, frameDigest);
+      frameRead = bytes.has_value();
+      return bytes;
+    };
+  stage.bodyFrame.keep = [&](const std::string& bytes) {
+    frameKept = true;
+    return writeKeptBytes(frameFile, kFrameMagic, frameDigest, bytes);
+  };
   auto found = landmarks::runLandmarkStage(**scan, stage, c.progress);
   if (!found) return std::unexpected(withContext(found.error(), c.options.scan.string()));
 
@@ -71,6 +92,7 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
       r.landmarks.size(), detectionStatusName(r.status), r.overallConfidence,
       overrides.positionsMm.empty() ? ""
                                     : fmt::format(", {} overridden", overrides.positionsMm.size()));
+  if (frameRead && !frameKept) out.note += "; body frame read from .cache";
   return out;
 }
 

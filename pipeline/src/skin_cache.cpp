@@ -319,6 +319,20 @@ Status writeNodeCache(const fs::path& path, const std::string& key,
   return writeFramed(path, kNodesMagic, {{"key", key}, {"blocks", count}}, payload);
 }
 
+std::optional<std::string> readKeptBytes(const fs::path& path, std::string_view magic,
+                                         const std::string& key) {
+  const std::optional<std::string> bytes = readFileText(path);
+  if (!bytes) return std::nullopt;
+  const std::optional<Framed> framed = readFramed(*bytes, magic, key);
+  if (!framed) return std::nullopt;
+  return std::string(framed->payload);
+}
+
+Status writeKeptBytes(const fs::path& path, std::string_view magic, const std::string& key,
+                      const std::string& bytes) {
+  return writeFramed(path, magic, {{"key", key}}, bytes);
+}
+
 std::optional<cadgen::KeptPart> readPartCache(const fs::path& path, const std::string& key) {
   const std::optional<std::string> bytes = readFileText(path);
   if (!bytes) return std::nullopt;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/cadgen/skin_surface.h"
@@ -42,6 +43,16 @@ long long readNodeCache(const std::filesystem::path& path, const std::string& ke
 // Stores every block of `store` at `path` under `key`, atomically. Errors: OutputWriteFailed.
 Status writeNodeCache(const std::filesystem::path& path, const std::string& key,
                       const cadgen::SkinNodeStore& store);
+
+// Opaque bytes kept between runs under `key` (the landmark stage's body frame,
+// `DIR/.cache/body-frame.bin`): the magic line, a header with the key and the payload's SHA-256,
+// the bytes. Nothing when the file is missing, holds another key or does not read back whole.
+std::optional<std::string> readKeptBytes(const std::filesystem::path& path, std::string_view magic,
+                                         const std::string& key);
+
+// Stores `bytes` at `path` under `key`, atomically. Errors: OutputWriteFailed.
+Status writeKeptBytes(const std::filesystem::path& path, std::string_view magic,
+                      const std::string& key, const std::string& bytes);
 
 // A part built on a kept skin (cadgen::PartMemo), stored as `DIR/.cache/parts-CLOSURE/NAME.bin`
 // under the SHA-256 of the skin's key and the part's recipe: a text header (key, counts, the

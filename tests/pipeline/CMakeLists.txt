@@ -14,13 +14,14 @@ exofit_test(pipeline
     report_html_test.cpp
     stage_cache_test.cpp
     skin_cache_test.cpp
+    body_frame_memo_test.cpp
     ../support/cli_runner.cpp
     ../support/makehuman_test_data.cpp
     ../support/synthetic_subject.cpp
     ../support/test_files.cpp
     ../support/test_meshes.cpp
   DEPS exofit::pipeline exofit::io exofit::kinematics exofit::mannequin exofit::cadgen
-       nlohmann_json::nlohmann_json)
+       exofit::landmarks nlohmann_json::nlohmann_json)
 # skin_cache_test reads the pipeline's internal skin cache header.
 target_include_directories(exofit_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
 # The tests run the built CLI, so it must exist before they do.

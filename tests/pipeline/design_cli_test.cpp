@@ -242,9 +242,13 @@ TEST(DesignCli, AnOverrideRerunReadsTheClosedSkinBackAndBuildsTheSameParts) {
   args.insert(args.end(), withOverride.begin(), withOverride.end());
   const json rerun = runDesign(args, &r);
   ASSERT_TRUE(designedThrough(rerun, r.exitCode)) << r.err;
-  std::string partsNote;
-  for (const json& stage : rerun["stages"])
+  std::string partsNote, landmarksNote;
+  for (const json& stage : rerun["stages"]) {
     if (stage["stage"] == "parts") partsNote = stage.value("note", "");
+    if (stage["stage"] == "landmarks") landmarksNote = stage.value("note", "");
+  }
+  // The body frame does not depend on the overrides: read back, not searched again.
+  EXPECT_NE(landmarksNote.find("body frame read from .cache"), std::string::npos) << landmarksNote;
   if (r.exitCode == 0) {
     EXPECT_NE(partsNote.find("read from .cache"), std::string::npos) << partsNote;
     // The skin distances the first run's parts needed were read back, not asked again.

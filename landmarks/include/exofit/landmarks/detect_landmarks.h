@@ -6,6 +6,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "exofit/core/error.h"
@@ -67,6 +70,18 @@ struct LandmarkDetection {
   LandmarkDiagnostics diagnostics;
 };
 
+// The first step of detectLandmarks, the body frame with the scanned arm and the body part of
+// every surface sample, kept between runs by the caller: it is most of the detection's time (the
+// mid-sagittal plane search; 1.2 s of subject_a's 1.5 s, 5–6 s on subject_c) and depends on the
+// scan and the options alone, not on the overrides. The caller keys it by those (exofit design:
+// the scan's SHA-256, unit, side and the exofit build). `read` gives what `keep` was given last
+// under the same key, or nothing; bytes that do not decode, or were made on another surface
+// sample of the scan, are not used and the frame is found again.
+struct BodyFrameMemo {
+  std::function<std::optional<std::string>()> read;
+  std::function<Status(const std::string& bytes)> keep;
+};
+
 // Finds the frame, the landmarks, the axes and the joint centres of `scanMm` (vertices in mm,
 // any orientation). Overrides replace the detected landmark they name, and everything built on it
 // is recomputed from the override. Errors (message names the landmark and the reason): NotABody,
@@ -76,6 +91,7 @@ struct LandmarkDetection {
 Result<LandmarkDetection> detectLandmarks(const Mesh& scanMm, const LandmarkOptions& options = {},
                                           const LandmarkOverrides& overrides = {},
                                           const ProgressCallback& progress = {},
-                                          LandmarkDiagnostics* partial = nullptr);
+                                          LandmarkDiagnostics* partial = nullptr,
+                                          const BodyFrameMemo* memo = nullptr);
 
 }  // namespace exofit::landmarks

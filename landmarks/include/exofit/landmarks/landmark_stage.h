@@ -30,6 +30,7 @@ struct LandmarkStageOptions {
   LandmarkOverrides overrides;     // hand-placed landmarks, scan frame, mm
   DebugPictures pictures = DebugPictures::None;  // whether and where the pictures go
   std::filesystem::path debugDir;                // for DebugPictures::Files (created if missing)
+  BodyFrameMemo bodyFrame = {};  // the body frame kept between runs (detectLandmarks); empty: none
 };
 
 struct LandmarkStageOutput {
