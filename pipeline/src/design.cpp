@@ -7,7 +7,10 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <exception>
 #include <mutex>
+#include <optional>
+#include <thread>
 
 #include "design_stages.h"
 #include "exofit/core/atomic_file.h"
@@ -200,53 +203,72 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
       {DesignStage::Parts, &detail::partsKey, &detail::runPartsStage},
   };
 
-  auto runStep = [&](DesignStage stage, auto&& keyOf, auto&& runIt) {
-    StageRun run{.stage = stage};
+  // One stage: reused when its key is fresh, else run and recorded. The progress and log of
+  // stages that run side by side are serialised here.
+  std::mutex progressMutex;
+  struct StepResult {
+    StageRun run = {};
+    std::optional<Error> failure = {};
+  };
+  auto runStep = [&](detail::StageContext& ctx, DesignStage stage, auto&& keyOf, auto&& runIt,
+                     bool showFractions) {
+    StepResult step{.run = StageRun{.stage = stage}};
+    StageRun& run = step.run;
     const auto t0 = Clock::now();
     const std::string name(designStageName(stage));
-    context.progress = [&progress, stage](std::string_view, double fraction) {
-      // 1.0 is kept for the end of the stage, which carries its note.
-      if (progress) progress(stage, std::clamp(fraction, 0.0, 0.999), {});
+    auto report = [&](double fraction, std::string_view note) {
+      const std::lock_guard lock(progressMutex);
+      if (progress) progress(stage, fraction, note);
     };
-    if (progress) progress(stage, 0.0, {});
-    auto key = keyOf();
+    ctx.progress = [report, showFractions](std::string_view, double fraction) {
+      // 1.0 is kept for the end of the stage, which carries its note.
+      if (showFractions) report(std::clamp(fraction, 0.0, 0.999), {});
+    };
+    report(0.0, {});
+    auto key = keyOf(ctx);
     if (key && options.useCache && cache.isFresh(*key)) {
       run.outcome = StageOutcome::Reused;
       run.outputs = cache.recordedOutputs(*key);
       run.note = "unchanged inputs: reused";
     } else if (!key) {
       run.outcome = StageOutcome::Failed;
-      result.failure = key.error();
+      step.failure = key.error();
     } else {
       cache.invalidate(name);
-      auto out = runIt();
+      auto out = runIt(ctx);
       if (!out) {
         run.outcome = StageOutcome::Failed;
-        result.failure = out.error();
+        step.failure = out.error();
       } else {
         run.outcome = StageOutcome::Computed;
         run.outputs = out->outputs;
         run.note = out->note;
         if (Status s = cache.record(*key, out->outputs); !s) {
           run.outcome = StageOutcome::Failed;
-          result.failure = s.error();
+          step.failure = s.error();
         }
       }
     }
     run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (run.outcome == StageOutcome::Failed)
-      run.note =
-          fmt::format("{}: {}", errorCodeName(result.failure->code), result.failure->message);
+      run.note = fmt::format("{}: {}", errorCodeName(step.failure->code), step.failure->message);
     runLog.line(run.outcome == StageOutcome::Failed ? "error" : "info",
                 fmt::format("stage {} {} in {:.2f} s: {}", name, stageOutcomeName(run.outcome),
                             run.seconds, run.note));
     runLog.flush();
-    if (progress) progress(stage, 1.0, run.note);
-    result.stages.push_back(std::move(run));
-    return result.stages.back().outcome != StageOutcome::Failed;
+    report(1.0, run.note);
+    return step;
+  };
+  auto keep = [&](StepResult step) {
+    if (step.failure && !result.failure) result.failure = step.failure;
+    result.stages.push_back(std::move(step.run));
+  };
+  auto runNow = [&](const Step& step) {
+    keep(runStep(context, step.stage, step.key, step.run, true));
   };
 
-  for (const Step& step : steps) {
+  for (std::size_t k = 0; k < std::size(steps); ++k) {
+    const Step& step = steps[k];
     if (step.stage == DesignStage::Parts && options.skipParts) {
       result.stages.push_back(StageRun{
           .stage = step.stage, .outcome = StageOutcome::NotRun, .note = "skipped (--skip-parts)"});
@@ -258,16 +280,50 @@ Result<DesignResult> runDesign(const DesignOptions& options, const StageProgress
       result.stages.push_back(StageRun{.stage = step.stage, .outcome = StageOutcome::NotRun});
       continue;
     }
-    runStep(
-        step.stage, [&] { return step.key(context); }, [&] { return step.run(context); });
+    if (step.stage == DesignStage::Workspace && k + 1 < std::size(steps) &&
+        steps[k + 1].stage == DesignStage::Parts && !options.skipParts) {
+      // The workspaces and the parts read params.json alone, not each other's outputs, so they
+      // are made side by side: each leaves a core idle in its serial steps (the wrap, tree
+      // builds, the hulls' triangulations). The parts stage keeps the progress bar; the
+      // workspace stage reports its start and end. A failure of one does not stop the other;
+      // the first in stage order is the run's failure.
+      detail::StageContext workspaceContext{.options = options,
+                                            .outDir = options.outDir,
+                                            .scanSha256 = context.scanSha256,
+                                            .build = context.build};
+      std::optional<StepResult> workspaceStep;
+      std::exception_ptr thrown;
+      std::thread beside([&] {
+        try {
+          workspaceStep = runStep(workspaceContext, step.stage, step.key, step.run, false);
+        } catch (...) {
+          thrown = std::current_exception();
+        }
+      });
+      std::optional<StepResult> partsStep;
+      try {
+        partsStep = runStep(context, steps[k + 1].stage, steps[k + 1].key, steps[k + 1].run, true);
+      } catch (...) {
+        beside.join();
+        throw;
+      }
+      beside.join();
+      if (thrown) std::rethrow_exception(thrown);
+      keep(std::move(*workspaceStep));
+      keep(std::move(*partsStep));
+      ++k;
+      continue;
+    }
+    runNow(step);
   }
   // The report is written after a failure too: it says what went wrong and shows what exists.
   result.figures = detail::readFigures(options.outDir);
   const std::optional<Error> failure = result.failure;
   result.failure.reset();
-  runStep(
-      DesignStage::Report, [&] { return detail::reportKey(context, result); },
-      [&] { return detail::runReportStage(context, result); });
+  keep(runStep(
+      context, DesignStage::Report,
+      [&](detail::StageContext& c) { return detail::reportKey(c, result); },
+      [&](detail::StageContext& c) { return detail::runReportStage(c, result); }, true));
   if (!result.failure) result.report = options.outDir / detail::kReportFile;
   if (failure) result.failure = failure;
   result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
