@@ -143,8 +143,11 @@ void addDesignCommand(CLI::App& app, CommandRunner& runner) {
       "  5 report     report.html: open it in a browser (works offline), log.txt\n"
       "The human workspace comes from --mocap (a C3D/TRC/CSV trial of the subject) or, without\n"
       "it, from the subject's own chain with normal human joint ranges (docs/design.md).\n"
-      "A failing stage stops the run with its error and exit code; what earlier stages wrote\n"
-      "stays valid and the report shows how far the run got.\n"
+      "DIR/.cache also keeps what an override leaves alone: the closed skin, each part under\n"
+      "what it is made from (a re-run builds only the parts the override reaches) and the body\n"
+      "frame. Stages 3 and 4 run side by side.\n"
+      "A failing stage stops the run with its error and exit code (3 and 4 do not stop each\n"
+      "other); what earlier stages wrote stays valid and the report shows how far the run got.\n"
       "Exit codes: 0 ok, 2 bad usage, 3 bad input, 4 a stage failed.\n"
       "Example: exofit design samples/subject_a.ply --out out/subject_a\n"
       "         exofit design samples/subject_a.ply --out out/subject_a --override override.json");
