@@ -3,7 +3,8 @@
 # End-to-end timing of exofit design (issue 8): per stage and total, on each committed sample,
 # a second run (everything reused), a re-run after a one-landmark override, and a large scan.
 #   bench/design_bench.sh [BUILD_DIR] [LARGE_SCAN.ply]
-# Prints a Markdown table (docs/performance.md). The large scan defaults to a mannequin meshed
+# Prints a Markdown table (docs/performance.md); the workspace and parts stages run side by side,
+# so their times overlap and the total is less than the sum. The large scan defaults to a mannequin meshed
 # at 1.55 mm: about 508 k vertices (0.9 mm gives 1.5 M).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,6 +48,18 @@ PY
   "$exofit" design "$scan" --out "$work/$name" --override "$work/$name.override.json" --json \
     --quiet > "$work/$name.override.run.json" || true
   row "$name, after moving P8" "$work/$name.override.run.json"
+  # Then the sternoclavicular bulge P1 by 5 mm (scan +z) instead: it reaches A1, so most parts.
+  python3 - "$work/$name/landmarks.json" "$work/$name.override1.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+p1 = d["landmarks"]["P1"]["position_mm"]
+json.dump({"schema": "exofit.landmark_overrides", "schema_version": 1, "units": "mm",
+           "frame": "scan", "landmarks_mm": {"P1": [p1[0], p1[1], p1[2] + 5.0]}},
+          open(sys.argv[2], "w"))
+PY
+  "$exofit" design "$scan" --out "$work/$name" --override "$work/$name.override1.json" --json \
+    --quiet > "$work/$name.override1.run.json" || true
+  row "$name, after moving P1 instead" "$work/$name.override1.run.json"
   "$exofit" design "$scan" --out "$work/$name.ff" --skin fill-first --json --quiet \
     > "$work/$name.ff.json" || true
   row "$name, first run, --skin fill-first" "$work/$name.ff.json"
