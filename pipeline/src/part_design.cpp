@@ -100,7 +100,7 @@ class CachedParts final : public cadgen::PartMemo {
               const cadgen::KeptPart& part) override {
     return detail::writePartCache(file(name), key(recipe), part);
   }
-  // The parts found, and those not found (so built), in the order asked.
+  // The parts found, and those not found (so built), in the order the threads asked.
   const std::vector<std::string>& reused() const { return reused_; }
   const std::vector<std::string>& built() const { return built_; }
 
@@ -126,7 +126,14 @@ Result<cadgen::PartSet> partsOn(const cadgen::SkinSurface& skin,
   Result<cadgen::PartSet> set = cadgen::generateParts(skin, layout, o.cadgen, progress, &memo);
   notes.partsReused += int(memo.reused().size());
   notes.partsBuilt += int(memo.built().size());
-  notes.builtNames.insert(notes.builtNames.end(), memo.built().begin(), memo.built().end());
+  // In the set's order, not the order the threads happened to ask in.
+  std::vector<std::string> built = memo.built();
+  const std::vector<std::string>& order = cadgen::serialPartNames();
+  const auto rank = [&](const std::string& name) {
+    return std::find(order.begin(), order.end(), name) - order.begin();
+  };
+  std::ranges::stable_sort(built, {}, rank);
+  notes.builtNames.insert(notes.builtNames.end(), built.begin(), built.end());
   return set;
 }
 

@@ -41,7 +41,7 @@ struct PartDesignNotes {
   // and parts built.
   int partsReused = 0;
   int partsBuilt = 0;
-  std::vector<std::string> builtNames = {};  // in the order they were asked for
+  std::vector<std::string> builtNames = {};  // in the order of the part set
 };
 
 // Closes `scanMm` (mm, any frame: the parameters' source frame) into a skin and builds, gates
