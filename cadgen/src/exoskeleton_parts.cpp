@@ -86,7 +86,10 @@ KeyedDistance boxCut(const Vec& centre, const Vec& a, const Vec& b, const Vec& c
           Recipe("box").add(centre, a, b, c, half).str()};
 }
 
-// A piece of the A3 ring, with every field of the ring's design in its recipe.
+// A piece of the A3 ring, with every field of the ring's design in its recipe (a field added to
+// the design must be added here: the size tells).
+static_assert(sizeof(SlidingRingDesign) == 3 * sizeof(Vec) + 12 * sizeof(double),
+              "SlidingRingDesign changed: put the new field in ringPiece's recipe");
 KeyedDistance ringPiece(const SlidingRingDesign& d, RingPiece piece) {
   Recipe recipe("ring piece");
   recipe.add(double(static_cast<int>(piece)), d.centreMm, d.axis, d.splitNormal, d.innerRadiusMm,

@@ -239,6 +239,9 @@ double smooth01(double t) {
 }
 double smooth01Slope(double t) { return t <= 0.0 || t >= 1.0 ? 0.0 : 6.0 * t * (1.0 - t); }
 
+static_assert(sizeof(LinkProfile) == 11 * sizeof(double),
+              "LinkProfile changed: put the new field in pathLayer's recipe");
+
 KeyedLayer pathLayer(std::vector<Vec> path, double halfWidthMm, const LinkProfile& profile,
                      const KeyedFloor& keyedFloor) {
   Recipe recipe("path strip");

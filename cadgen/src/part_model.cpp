@@ -165,6 +165,11 @@ Recipe& Recipe::operator()(const std::vector<Vec>& points) {
   return *this;
 }
 
+// A field added to a part model or a bore must be added to the recipe below: the sizes (x86-64,
+// libstdc++) tell.
+static_assert(sizeof(BoreRecord) == 160, "BoreRecord changed: put the new field in partRecipe");
+static_assert(sizeof(PartModel) == 272, "PartModel changed: put the new field in partRecipe");
+
 std::string partRecipe(const PartModel& m, const CadgenOptions& o, double voxelMm,
                        double minWallMm) {
   Recipe r("part 1");

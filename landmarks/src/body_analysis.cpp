@@ -978,6 +978,11 @@ class Reader {
 
 }  // namespace
 
+// A field added to either struct must be added to the encoding below (and kBodyMagic's version
+// raised), or a frame read back would lack it: the sizes (x86-64, libstdc++) tell.
+static_assert(sizeof(BodyAnalysis) == 512 && sizeof(ArmSkeleton) == 248,
+              "BodyAnalysis or ArmSkeleton changed: update encodeBodyAnalysis/decodeBodyAnalysis");
+
 std::string encodeBodyAnalysis(const BodyAnalysis& b) {
   Writer w;
   w.bytes = kBodyMagic;

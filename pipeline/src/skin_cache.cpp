@@ -139,6 +139,11 @@ std::optional<double> optionalFrom(const json& j) {
   return j.get<double>();
 }
 
+// A field added to these structs must be added to their JSON below (and kPartMagic's version
+// raised), or a part read back would lack it: the sizes (x86-64, libstdc++) tell.
+static_assert(sizeof(GateReport) == 200 && sizeof(GateCheck) == 72 && sizeof(FitStatistics) == 88,
+              "GateReport, GateCheck or FitStatistics changed: update the part cache's JSON");
+
 json gateJson(const GateReport& g) {
   json checks = json::array();
   for (const GateCheck& c : g.checks)
