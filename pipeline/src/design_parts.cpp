@@ -118,7 +118,7 @@ Result<StageOutput> runPartsStage(StageContext& c) {
                              flagged.size() == 1 ? "" : "s", flagged.size() == 1 ? "does" : "do",
                              flagged.front());
     return fail(ErrorCode::PartFailedGate,
-                message + "; parts.json and report.html give every cause");
+                message + "; parts.json and report.html give every cause; " + reuseNote(notes));
   }
   out.note = fmt::format(
       "{} parts, every one through the print gate; skin: {}{}; {}; skin distances at {} "
