@@ -18,11 +18,21 @@ namespace exofit::pipeline::detail {
 
 namespace fs = std::filesystem;
 
-Result<StageKey> landmarksKey(StageContext& c) {
-  StageKey key("landmarks");
+namespace {
+
+// What the detection reads: the scan, its unit, the side asked for and the build.
+StageKey detectionKey(std::string_view name, const StageContext& c) {
+  StageKey key(std::string{name});
   key.add("exofit", c.build).add("scan", c.scanSha256);
   key.add("units", c.options.units ? unitName(*c.options.units) : "auto");
   key.add("side", sideRequestName(c.options.side));
+  return key;
+}
+
+}  // namespace
+
+Result<StageKey> landmarksKey(StageContext& c) {
+  StageKey key = detectionKey("landmarks", c);
   if (!c.options.overrides.empty())
     if (Status s = key.addFile("overrides", c.options.overrides); !s)
       return std::unexpected(s.error());
@@ -53,11 +63,7 @@ Result<StageOutput> runLandmarksStage(StageContext& c) {
   stage.debugDir = c.outDir / kLandmarkPicturesDir;
   // The body frame depends on the scan and the detection options, not on the overrides: a
   // re-run after an override reads it back instead of searching the mid-sagittal plane again.
-  StageKey frameKey("body frame");
-  frameKey.add("exofit", c.build).add("scan", c.scanSha256);
-  frameKey.add("units", c.options.units ? unitName(*c.options.units) : "auto");
-  frameKey.add("side", sideRequestName(c.options.side));
-  const std::string frameDigest = frameKey.digest();
+  const std::string frameDigest = detectionKey("body frame", c).digest();
   const fs::path frameFile = c.outDir / ".cache" / "body-frame.bin";
   constexpr std::string_view kFrameMagic = "exofit-body-frame 1\n";
   bool frameRead = false, frameKept = false;

@@ -56,16 +56,21 @@ cadgen::SkinReport reportFrom(const json& j) {
   return r;
 }
 
-// A cache file: the magic line, a JSON header line, the payload. The header and the payload when
-// the file starts with `magic`, its header is a JSON object holding `key`, and the payload's
-// SHA-256 is the header's; nullopt otherwise.
+// A cache file: the magic line, a JSON header line, the payload. The file's bytes and header
+// when it can be read, starts with `magic`, its header is a JSON object holding `key`, and the
+// payload's SHA-256 is the header's; nullopt otherwise.
 struct Framed {
+  std::string bytes;
   json header;
-  std::string_view payload;
+  std::size_t payloadAt = 0;
+  std::string_view payload() const { return std::string_view(bytes).substr(payloadAt); }
 };
 
-std::optional<Framed> readFramed(const std::string& bytes, std::string_view magic,
+std::optional<Framed> readFramed(const fs::path& path, std::string_view magic,
                                  const std::string& key) {
+  std::optional<std::string> read = readFileText(path);
+  if (!read) return std::nullopt;
+  std::string& bytes = *read;
   if (!bytes.starts_with(magic)) return std::nullopt;
   const std::size_t headerEnd = bytes.find('\n', magic.size());
   if (headerEnd == std::string::npos) return std::nullopt;
@@ -78,9 +83,9 @@ std::optional<Framed> readFramed(const std::string& bytes, std::string_view magi
   if (k == header.end() || !k->is_string() || k->get<std::string>() != key || sha == header.end() ||
       !sha->is_string())
     return std::nullopt;
-  const std::string_view payload = std::string_view(bytes).substr(headerEnd + 1);
-  if (io::sha256Hex(payload) != sha->get<std::string>()) return std::nullopt;
-  return Framed{std::move(header), payload};
+  if (io::sha256Hex(std::string_view(bytes).substr(headerEnd + 1)) != sha->get<std::string>())
+    return std::nullopt;
+  return Framed{std::move(bytes), std::move(header), headerEnd + 1};
 }
 
 Status writeFramed(const fs::path& path, std::string_view magic, json header,
@@ -129,6 +134,13 @@ std::optional<Mesh> meshFrom(std::string_view payload, long long nv, long long n
   std::memcpy(mesh.faces.data(), payload.data() + vertexBytes, faceBytes);
   if (mesh.faces.minCoeff() < 0 || mesh.faces.maxCoeff() >= nv) return std::nullopt;
   return mesh;
+}
+
+// The mesh a file's payload holds, of the header's `vertices` and `faces` counts. Throws
+// json::exception when the header lacks them.
+std::optional<Mesh> meshFrom(const Framed& framed) {
+  return meshFrom(framed.payload(), framed.header.at("vertices").get<long long>(),
+                  framed.header.at("faces").get<long long>());
 }
 
 // Numbers are written with 17 significant digits (nlohmann), so they read back bit for bit; a
@@ -228,14 +240,11 @@ FitStatistics fitFrom(const json& j) {
 }  // namespace
 
 std::optional<cadgen::SkinSurface> readSkinCache(const fs::path& path, const std::string& key) {
-  const std::optional<std::string> bytes = readFileText(path);
-  if (!bytes) return std::nullopt;
-  const std::optional<Framed> framed = readFramed(*bytes, kMagic, key);
+  const std::optional<Framed> framed = readFramed(path, kMagic, key);
   if (!framed) return std::nullopt;
   const json& header = framed->header;
   try {
-    std::optional<Mesh> mesh = meshFrom(framed->payload, header.at("vertices").get<long long>(),
-                                        header.at("faces").get<long long>());
+    std::optional<Mesh> mesh = meshFrom(*framed);
     if (!mesh) return std::nullopt;
     Result<cadgen::SkinSurface> skin =
         cadgen::skinSurfaceFromClosedMesh(std::move(*mesh), reportFrom(header.at("report")));
@@ -260,14 +269,12 @@ Status writeSkinCache(const fs::path& path, const std::string& key,
 
 long long readNodeCache(const fs::path& path, const std::string& key,
                         cadgen::SkinNodeStore& store) {
-  const std::optional<std::string> bytes = readFileText(path);
-  if (!bytes) return 0;
-  const std::optional<Framed> framed = readFramed(*bytes, kNodesMagic, key);
+  const std::optional<Framed> framed = readFramed(path, kNodesMagic, key);
   if (!framed) return 0;
   const auto count = framed->header.find("blocks");
   if (count == framed->header.end() || !count->is_number_integer()) return 0;
   const long long n = count->get<long long>();
-  const std::string_view payload = framed->payload;
+  const std::string_view payload = framed->payload();
   if (n < 0 || payload.size() < std::size_t(n) * kBlockHeadBytes) return 0;
   // Each block's head and values, walked once to check the layout before any value goes in
   // the store, then read.
@@ -326,11 +333,9 @@ Status writeNodeCache(const fs::path& path, const std::string& key,
 
 std::optional<std::string> readKeptBytes(const fs::path& path, std::string_view magic,
                                          const std::string& key) {
-  const std::optional<std::string> bytes = readFileText(path);
-  if (!bytes) return std::nullopt;
-  const std::optional<Framed> framed = readFramed(*bytes, magic, key);
+  const std::optional<Framed> framed = readFramed(path, magic, key);
   if (!framed) return std::nullopt;
-  return std::string(framed->payload);
+  return std::string(framed->payload());
 }
 
 Status writeKeptBytes(const fs::path& path, std::string_view magic, const std::string& key,
@@ -339,14 +344,11 @@ Status writeKeptBytes(const fs::path& path, std::string_view magic, const std::s
 }
 
 std::optional<cadgen::KeptPart> readPartCache(const fs::path& path, const std::string& key) {
-  const std::optional<std::string> bytes = readFileText(path);
-  if (!bytes) return std::nullopt;
-  const std::optional<Framed> framed = readFramed(*bytes, kPartMagic, key);
+  const std::optional<Framed> framed = readFramed(path, kPartMagic, key);
   if (!framed) return std::nullopt;
   const json& header = framed->header;
   try {
-    std::optional<Mesh> mesh = meshFrom(framed->payload, header.at("vertices").get<long long>(),
-                                        header.at("faces").get<long long>());
+    std::optional<Mesh> mesh = meshFrom(*framed);
     if (!mesh) return std::nullopt;
     cadgen::KeptPart part;
     part.mesh = std::move(*mesh);

@@ -72,11 +72,11 @@ struct LandmarkDetection {
 
 // The first step of detectLandmarks, the body frame with the scanned arm and the body part of
 // every surface sample, kept between runs by the caller: it is most of the detection's time (the
-// mid-sagittal plane search; 1.2 s of subject_a's 1.5 s, 5–6 s on subject_c) and depends on the
-// scan and the options alone, not on the overrides. The caller keys it by those (exofit design:
-// the scan's SHA-256, unit, side and the exofit build). `read` gives what `keep` was given last
-// under the same key, or nothing; bytes that do not decode, or were made on another surface
-// sample of the scan, are not used and the frame is found again.
+// mid-sagittal plane search; measured by what a re-run saves: 1.1 of subject_a's 1.45 s, 7.1 of
+// subject_c's 7.4 s) and depends on the scan and the options alone, not on the overrides. The
+// caller keys it by those (exofit design: the scan's SHA-256, unit, side and the exofit build).
+// `read` gives what `keep` was given last under the same key, or nothing; bytes that do not decode,
+// or were made on another surface sample of the scan, are not used and the frame is found again.
 struct BodyFrameMemo {
   std::function<std::optional<std::string>()> read;
   std::function<Status(const std::string& bytes)> keep;
