@@ -117,7 +117,11 @@ Result<StageOutput> runWorkspaceStage(StageContext& c) {
   options.sweep.sequence = workspace::QuasiRandomSequence::Sobol;
   options.sweep.samples = c.options.workspacePoses;
   options.sweep.threads = c.options.threads;
-  options.fit.hull.threads = c.options.threads;
+  // One thread per triangulation: the stage runs beside the parts, which keep the cores busy,
+  // and CGAL's parallel insertion costs 1.6-1.9x the CPU time of sequential insertion
+  // (docs/performance.md, "Workspace"); sequential insertion also gives the same cells, in the
+  // same order, on every run.
+  options.fit.hull.threads = 1;
   StageOutput out;
   json human;
   std::optional<workspace::WorkspaceSolid> humanSolid;

@@ -148,12 +148,12 @@ TEST(DesignCli, SecondRunReusesEveryStageAndWritesTheSameBytes) {
   for (const auto& [file, content] : bytes)
     EXPECT_EQ(test::readBytes(dir / "out" / file), content) << file;
   EXPECT_LT(b["seconds"].get<double>(), a["seconds"].get<double>());
-  // --no-cache recomputes: landmarks and parameters byte for byte; the workspace volumes to
-  // rounding (parallel Delaunay insertion and summation order change the last digits).
+  // --no-cache recomputes, byte for byte: landmarks and parameters, and the workspaces too (each
+  // triangulated by sequential insertion, every sum added in a fixed order).
   const json c = runDesign({scans[0].string(), "--out", out, "--no-cache", kSkipParts});
   for (const auto& [stage, outcome] : stageOutcomes(c))
     EXPECT_EQ(outcome, stage == "parts" ? "not_run" : "computed") << stage;
-  for (const char* file : {"landmarks.json", "params.json"})
+  for (const char* file : {"landmarks.json", "params.json", "workspace/fit.json"})
     EXPECT_EQ(test::readBytes(dir / "out" / file), bytes[file]) << file;
   EXPECT_NEAR(c["figures"]["p0"].get<double>(), a["figures"]["p0"].get<double>(), 1e-9);
   EXPECT_NEAR(c["figures"]["p1"].get<double>(), a["figures"]["p1"].get<double>(), 1e-9);

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cell_complex.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -33,17 +31,20 @@ struct DisjointSets {
 Filtered filterCells(const CellComplex& c, double radiusMm) {
   const double r2 = radiusMm * radiusMm;
   const size_t n = c.vertices.size();
+  // One partial volume per fixed chunk of cells, added in chunk order: the same sum, to the bit,
+  // whatever the thread schedule.
+  constexpr size_t kChunk = size_t(1) << 14;
   struct Local {
     double volume = 0.0;
     Eigen::Index kept = 0;
     std::vector<std::array<int, 2>> faces;
   };
-  tbb::combinable<Local> locals;
+  std::vector<Local> chunks((n + kChunk - 1) / kChunk);
   // [PM18] §5: keep the tetrahedra whose circumsphere radius r_i ≤ R; a face is on the
   // surface when the tetrahedron across it is not kept (or does not exist).
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 14), [&](const auto& range) {
-    Local& local = locals.local();
-    for (size_t i = range.begin(); i != range.end(); ++i) {
+  tbb::parallel_for(size_t(0), chunks.size(), [&](size_t chunk) {
+    Local& local = chunks[chunk];
+    for (size_t i = chunk * kChunk; i < std::min(n, (chunk + 1) * kChunk); ++i) {
       if (!(c.squaredRadius[i] <= r2)) continue;
       local.volume += c.volume[i];
       ++local.kept;
@@ -55,11 +56,11 @@ Filtered filterCells(const CellComplex& c, double radiusMm) {
     }
   });
   Filtered out;
-  locals.combine_each([&](Local& l) {
+  for (const Local& l : chunks) {
     out.volumeMm3 += l.volume;
     out.keptCells += l.kept;
     out.boundary.insert(out.boundary.end(), l.faces.begin(), l.faces.end());
-  });
+  }
   // Deterministic order whatever the thread schedule.
   std::sort(out.boundary.begin(), out.boundary.end());
   return out;

@@ -3,8 +3,7 @@
 // it. Along a vertical line the surface's crossings are exact (plane of each triangle); the
 // winding number counts +1 entering (face normal pointing down) and −1 leaving.
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -108,23 +107,26 @@ Result<ColumnEstimate> integrate(const Mesh* a, const Mesh* b, const ColumnOptio
   collectCrossings(*a, 0, g, columns);
   if (b) collectCrossings(*b, 1, g, columns);
   const int solids = b ? 2 : 1;
-  const double length = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, columns.size(), 4096), 0.0,
-      [&](const tbb::blocked_range<size_t>& r, double sum) {
-        for (size_t c = r.begin(); c != r.end(); ++c) {
-          std::vector<Crossing>& x = columns[c];
-          std::sort(x.begin(), x.end(),
-                    [](const Crossing& p, const Crossing& q) { return p.z < q.z; });
-          int w[2] = {0, 0};
-          for (size_t k = 0; k < x.size(); ++k) {
-            w[x[k].solid] += x[k].delta;
-            const bool inside = w[0] > 0 && (solids == 1 || w[1] > 0);
-            if (inside && k + 1 < x.size()) sum += x[k + 1].z - x[k].z;
-          }
-        }
-        return sum;
-      },
-      [](double p, double q) { return p + q; });
+  // One partial length per fixed chunk of columns, added in chunk order: the same sum, to the
+  // bit, whatever the thread schedule (a reduction's tree follows the schedule).
+  constexpr size_t kChunk = 4096;
+  std::vector<double> partial((columns.size() + kChunk - 1) / kChunk, 0.0);
+  tbb::parallel_for(size_t(0), partial.size(), [&](size_t chunk) {
+    double sum = 0.0;
+    for (size_t c = chunk * kChunk; c < std::min(columns.size(), (chunk + 1) * kChunk); ++c) {
+      std::vector<Crossing>& x = columns[c];
+      std::sort(x.begin(), x.end(), [](const Crossing& p, const Crossing& q) { return p.z < q.z; });
+      int w[2] = {0, 0};
+      for (size_t k = 0; k < x.size(); ++k) {
+        w[x[k].solid] += x[k].delta;
+        const bool inside = w[0] > 0 && (solids == 1 || w[1] > 0);
+        if (inside && k + 1 < x.size()) sum += x[k + 1].z - x[k].z;
+      }
+    }
+    partial[chunk] = sum;
+  });
+  double length = 0.0;
+  for (const double l : partial) length += l;
   out.volumeMm3 = length * h * h;
   out.nx = g.nx;
   out.ny = g.ny;
