@@ -122,6 +122,13 @@ long long SkinNodeStore::restore(const Block& b) {
   return added;
 }
 
+void SkinNodeStore::swap(SkinNodeStore& other) noexcept {
+  impl_.swap(other.impl_);
+  const long long mine = stored_.load();
+  stored_.store(other.stored_.load());
+  other.stored_.store(mine);
+}
+
 long long SkinNodeStore::nodeCount() const {
   long long n = 0;
   for (const auto& [key, block] : impl_->blocks)

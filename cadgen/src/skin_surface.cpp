@@ -21,6 +21,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <unordered_map>
 
 #include "cgal_mesh.h"
@@ -136,14 +138,32 @@ struct SkinSurface::Impl {
     const std::size_t nf = static_cast<std::size_t>(mesh.faceCount());
     triangles.clear();
     triangles.reserve(nf);
+    for (std::size_t f = 0; f < nf; ++f) {
+      const Eigen::Index i = static_cast<Eigen::Index>(f);
+      triangles.emplace_back(toPoint(mesh.vertices.row(mesh.faces(i, 0))),
+                             toPoint(mesh.vertices.row(mesh.faces(i, 1))),
+                             toPoint(mesh.vertices.row(mesh.faces(i, 2))));
+    }
+    // The tree (about half a second for a wrapped body) is built on a second thread while the
+    // pseudo-normals are summed here, in the same order as ever, so both come out as before.
+    std::exception_ptr treeFailure;
+    std::jthread treeBuild([this, &treeFailure] {
+      try {
+        tree.insert(triangles.begin(), triangles.end());
+        tree.build();
+        tree.accelerate_distance_queries();
+      } catch (...) {
+        treeFailure = std::current_exception();
+      }
+    });
     faceNormal.assign(nf, Eigen::Vector3d::Zero());
     vertexNormal.assign(static_cast<std::size_t>(mesh.vertexCount()), Eigen::Vector3d::Zero());
+    edgeNormal.reserve(3 * nf / 2);
     for (std::size_t f = 0; f < nf; ++f) {
       const Eigen::Index i = static_cast<Eigen::Index>(f);
       const int ia = mesh.faces(i, 0), ib = mesh.faces(i, 1), ic = mesh.faces(i, 2);
       const Eigen::Vector3d a = mesh.vertices.row(ia), b = mesh.vertices.row(ib),
                             c = mesh.vertices.row(ic);
-      triangles.emplace_back(toPoint(a), toPoint(b), toPoint(c));
       const Eigen::Vector3d n = (b - a).cross(c - a);
       const double len = n.norm();
       if (len <= 0.0) continue;
@@ -158,9 +178,8 @@ struct SkinSurface::Impl {
         edgeNormal.try_emplace(edgeKey(p, q), Eigen::Vector3d::Zero()).first->second +=
             faceNormal[f];
     }
-    tree.insert(triangles.begin(), triangles.end());
-    tree.build();
-    tree.accelerate_distance_queries();
+    treeBuild.join();
+    if (treeFailure) std::rethrow_exception(treeFailure);
     report.faces = mesh.faceCount();
   }
 

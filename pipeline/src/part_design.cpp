@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <mutex>
 #include <system_error>
+#include <thread>
 
 #include "exofit/io/file_hash.h"
 #include "exofit/io/mesh_io.h"
@@ -59,12 +60,27 @@ Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSur
   const bool cached = !o.skinCacheDir.empty();
   const fs::path file = o.skinCacheDir / fmt::format("skin-{}.bin", closureName(so.closure));
   const std::string key = cached ? skinKey(o.scanKey, so) : std::string{};
-  if (cached)
-    if (std::optional<cadgen::SkinSurface> skin = detail::readSkinCache(file, key)) {
+  if (cached) {
+    // The node file (0.8-1 s for a body's 4 M values) is read into a store of its own on a
+    // second thread while the skin is read and its tree built; the store then joins the skin.
+    cadgen::SkinNodeStore nodes;
+    long long nodesRead = 0;
+    std::jthread nodeReader([&] {
+      try {
+        nodesRead = detail::readNodeCache(nodesFile(o, so), key, nodes);
+      } catch (const std::exception&) {
+        nodesRead = 0;  // out of memory part way: the values read are right, the rest recomputed
+      }
+    });
+    std::optional<cadgen::SkinSurface> skin = detail::readSkinCache(file, key);
+    nodeReader.join();
+    if (skin) {
       ++notes.skinsRead;
-      notes.nodesRead += detail::readNodeCache(nodesFile(o, so), key, skin->nodes());
+      skin->nodes().swap(nodes);
+      notes.nodesRead += nodesRead;
       return std::move(*skin);
     }
+  }
   if (progress) progress("skin", 0.0);
   Result<cadgen::SkinSurface> skin = cadgen::buildSkinSurface(scanMm, so);
   if (!skin) return skin;

@@ -140,6 +140,20 @@ TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
   EXPECT_EQ(other.find(1.0, -1, -9, 17), 2.5f);
   EXPECT_EQ(other.find(2.0, -1, -9, 17), -4.0f);
   EXPECT_EQ(other.nodeCount(), 3);
+
+  // A store read on another thread joins a skin's by swap: values and the count of stored ones
+  // change sides.
+  SkinNodeStore read;
+  EXPECT_EQ(read.restore(blocks[0]), 1);
+  EXPECT_EQ(read.storedSince(), 0) << "restored values are not new";
+  read.swap(other);
+  EXPECT_EQ(read.nodeCount(), 3);
+  EXPECT_EQ(read.find(1.0, 7, 7, 7), 9.0f);
+  EXPECT_EQ(read.storedSince(), 1);
+  EXPECT_EQ(other.nodeCount(), 1);
+  EXPECT_EQ(other.find(1.0, -1, -9, 17), 2.5f);
+  EXPECT_FALSE(other.find(1.0, 7, 7, 7));
+  EXPECT_EQ(other.storedSince(), 0);
 }
 
 // Two parts' fields over overlapping boxes read the nodes they share from the skin's store: the

@@ -89,6 +89,9 @@ class SkinNodeStore {
   // Adds the computed values of `block` (a value already held is kept); returns how many it
   // added.
   long long restore(const Block& block);
+  // Exchanges the values (and the count of values added by store()) with `other`: a store
+  // read on another thread joins its skin in one step.
+  void swap(SkinNodeStore& other) noexcept;
   long long nodeCount() const;                              // values held
   long long storedSince() const { return stored_.load(); }  // values added by store()
 
