@@ -5,11 +5,9 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <mutex>
 #include <system_error>
 #include <thread>
 
-#include "exofit/io/file_hash.h"
 #include "exofit/io/mesh_io.h"
 #include "exofit/io/parts_json.h"
 #include "exofit/io/threemf_assembly.h"
@@ -99,46 +97,14 @@ Status keepNodes(const cadgen::SkinSurface& skin, const cadgen::SkinSurfaceOptio
   return detail::writeNodeCache(nodesFile(o, so), skinKey(o.scanKey, so), skin.nodes());
 }
 
-// The parts built on one kept skin, one file per part: `DIR/.cache/parts-CLOSURE/NAME.bin`,
-// under the SHA-256 of the skin's key and the part's recipe.
-class CachedParts final : public cadgen::PartMemo {
- public:
-  CachedParts(fs::path dir, std::string skinKey)
-      : dir_(std::move(dir)), skinKey_(std::move(skinKey)) {}
-  std::optional<cadgen::KeptPart> find(const std::string& name,
-                                       const std::string& recipe) override {
-    std::optional<cadgen::KeptPart> kept = detail::readPartCache(file(name), key(recipe));
-    const std::lock_guard lock(mutex_);
-    (kept ? reused_ : built_).push_back(name);
-    return kept;
-  }
-  Status keep(const std::string& name, const std::string& recipe,
-              const cadgen::KeptPart& part) override {
-    return detail::writePartCache(file(name), key(recipe), part);
-  }
-  // The parts found, and those not found (so built), in the order the threads asked.
-  const std::vector<std::string>& reused() const { return reused_; }
-  const std::vector<std::string>& built() const { return built_; }
-
- private:
-  fs::path file(const std::string& name) const { return dir_ / (name + ".bin"); }
-  std::string key(const std::string& recipe) const {
-    return io::sha256Hex(skinKey_ + "\n" + recipe);
-  }
-  fs::path dir_;
-  std::string skinKey_;
-  std::mutex mutex_;
-  std::vector<std::string> reused_, built_;
-};
-
 // The part set on `skin`, with the parts kept beside it when there is a cache.
 Result<cadgen::PartSet> partsOn(const cadgen::SkinSurface& skin,
                                 const cadgen::SkinSurfaceOptions& so,
                                 const cadgen::PartLayout& layout, const PartDesignOptions& o,
                                 const ProgressCallback& progress, PartDesignNotes& notes) {
   if (o.skinCacheDir.empty()) return cadgen::generateParts(skin, layout, o.cadgen, progress);
-  CachedParts memo(o.skinCacheDir / fmt::format("parts-{}", closureName(so.closure)),
-                   skinKey(o.scanKey, so));
+  detail::PartCacheFolder memo(o.skinCacheDir / fmt::format("parts-{}", closureName(so.closure)),
+                               skinKey(o.scanKey, so));
   Result<cadgen::PartSet> set = cadgen::generateParts(skin, layout, o.cadgen, progress, &memo);
   notes.partsReused += int(memo.reused().size());
   notes.partsBuilt += int(memo.built().size());

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -368,6 +369,59 @@ Status writePartCache(const fs::path& path, const std::string& key, const cadgen
                       {"gate", gateJson(part.gate)},
                       {"fit", part.fit ? fitJson(*part.fit) : json(nullptr)}},
                      meshBytes(part.mesh));
+}
+
+PartCacheFolder::PartCacheFolder(fs::path dir, std::string skinKey)
+    : dir_(std::move(dir)), skinKey_(std::move(skinKey)) {}
+
+std::string PartCacheFolder::key(const std::string& recipe) const {
+  return io::sha256Hex(skinKey_ + "\n" + recipe);
+}
+
+fs::path PartCacheFolder::file(const std::string& name, const std::string& recipe) const {
+  return dir_ / (name + "-" + key(recipe).substr(0, 16) + ".bin");
+}
+
+std::optional<cadgen::KeptPart> PartCacheFolder::find(const std::string& name,
+                                                      const std::string& recipe) {
+  const fs::path path = file(name, recipe);
+  std::optional<cadgen::KeptPart> kept = readPartCache(path, key(recipe));
+  if (kept) {
+    std::error_code ec;  // used now: the last to go (a failure only ages it)
+    fs::last_write_time(path, fs::file_time_type::clock::now(), ec);
+  }
+  const std::lock_guard lock(mutex_);
+  (kept ? reused_ : built_).push_back(name);
+  return kept;
+}
+
+Status PartCacheFolder::keep(const std::string& name, const std::string& recipe,
+                             const cadgen::KeptPart& part) {
+  const fs::path path = file(name, recipe);
+  if (Status s = writePartCache(path, key(recipe), part); !s) return s;
+  std::error_code ec;  // to the clock's resolution, not the file system's tick
+  fs::last_write_time(path, fs::file_time_type::clock::now(), ec);
+  prune(name);
+  return {};
+}
+
+void PartCacheFolder::prune(const std::string& name) const {
+  std::error_code ec;
+  fs::remove(dir_ / (name + ".bin"), ec);  // the one-version file of builds before 2026-12-24
+  std::vector<std::pair<fs::file_time_type, fs::path>> versions;
+  const std::string prefix = name + "-";
+  for (fs::directory_iterator it(dir_, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string f = it->path().filename().string();
+    const bool version =
+        f.size() == prefix.size() + 16 + 4 && f.starts_with(prefix) && f.ends_with(".bin") &&
+        f.find_first_not_of("0123456789abcdef", prefix.size()) == prefix.size() + 16;
+    if (!version) continue;
+    std::error_code timeError;
+    const fs::file_time_type t = fs::last_write_time(it->path(), timeError);
+    if (!timeError) versions.emplace_back(t, it->path());
+  }
+  std::sort(versions.begin(), versions.end(), std::greater<>());
+  for (std::size_t k = kVersions; k < versions.size(); ++k) fs::remove(versions[k].second, ec);
 }
 
 }  // namespace exofit::pipeline::detail

@@ -8,9 +8,11 @@
 #pragma once
 
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "exofit/cadgen/exoskeleton_parts.h"
 #include "exofit/cadgen/skin_surface.h"
@@ -66,5 +68,31 @@ std::optional<cadgen::KeptPart> readPartCache(const std::filesystem::path& path,
 // Stores `part` at `path` under `key`, atomically. Errors: OutputWriteFailed.
 Status writePartCache(const std::filesystem::path& path, const std::string& key,
                       const cadgen::KeptPart& part);
+
+// The parts built on one kept skin, as a cadgen::PartMemo: `DIR/.cache/parts-CLOSURE/`, one
+// file per part and version, `NAME-K.bin` with K the first 16 hex digits of the key (the
+// SHA-256 of the skin's key and the part's recipe). The last kVersions versions of each part
+// used (found or built) are kept, so a re-run that returns to an earlier landmark, or
+// alternates two corrections, finds the parts built then instead of the last run's alone.
+class PartCacheFolder final : public cadgen::PartMemo {
+ public:
+  static constexpr int kVersions = 4;
+  PartCacheFolder(std::filesystem::path dir, std::string skinKey);
+  std::optional<cadgen::KeptPart> find(const std::string& name, const std::string& recipe) override;
+  Status keep(const std::string& name, const std::string& recipe,
+              const cadgen::KeptPart& part) override;
+  // The parts found, and those not found (so built), in the order the threads asked.
+  const std::vector<std::string>& reused() const { return reused_; }
+  const std::vector<std::string>& built() const { return built_; }
+  std::filesystem::path file(const std::string& name, const std::string& recipe) const;
+
+ private:
+  std::string key(const std::string& recipe) const;
+  void prune(const std::string& name) const;  // all but the kVersions last used
+  std::filesystem::path dir_;
+  std::string skinKey_;
+  std::mutex mutex_;
+  std::vector<std::string> reused_, built_;
+};
 
 }  // namespace exofit::pipeline::detail

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "skin_cache.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -194,6 +195,48 @@ TEST(SkinCache, APartReadsBackWithItsGateAndFitBitForBit) {
   odd.gate.areaMm2 = std::numeric_limits<double>::quiet_NaN();
   ASSERT_TRUE(writePartCache(file, "key-1", odd));
   EXPECT_FALSE(readPartCache(file, "key-1")) << "a figure that is not finite";
+}
+
+// The part folder keeps the last four versions of each part used, so a re-run that goes back to
+// an earlier correction finds the parts built for it; a version found again counts as used, and
+// one part's versions do not count against another's (inner_ring against inner_ring_clamp).
+TEST(SkinCache, ThePartFolderKeepsTheLastFourVersionsOfEachPartUsed) {
+  test::TempDir dir("exofit_part_versions");
+  const fs::path folder = dir.path() / ".cache" / "parts-auto";
+  PartCacheFolder memo(folder, "skin-key");
+  auto partOf = [](double size) {
+    cadgen::KeptPart p;
+    p.mesh = test::box(size, 10, 8);
+    p.gate = cadgen::gatePart(p.mesh, {.minWallMm = 2.0});
+    return p;
+  };
+  for (int v = 1; v <= 5; ++v)
+    ASSERT_TRUE(memo.keep("inner_ring", fmt::format("recipe {}", v), partOf(10.0 + v)));
+  ASSERT_TRUE(memo.keep("inner_ring_clamp", "recipe 1", partOf(30.0)));
+  EXPECT_FALSE(memo.find("inner_ring", "recipe 1")) << "the oldest of five goes";
+  for (int v = 2; v <= 5; ++v) {
+    const std::optional<cadgen::KeptPart> back =
+        memo.find("inner_ring", fmt::format("recipe {}", v));
+    ASSERT_TRUE(back) << v;
+    EXPECT_TRUE(back->mesh.vertices == partOf(10.0 + v).mesh.vertices) << v;
+  }
+  EXPECT_TRUE(memo.find("inner_ring_clamp", "recipe 1"));
+  // Found again, version 2 is now the most recently used: a sixth version pushes out version 3.
+  ASSERT_TRUE(memo.find("inner_ring", "recipe 2"));
+  ASSERT_TRUE(memo.keep("inner_ring", "recipe 6", partOf(16.0)));
+  EXPECT_TRUE(memo.find("inner_ring", "recipe 2"));
+  EXPECT_FALSE(memo.find("inner_ring", "recipe 3"));
+  EXPECT_TRUE(memo.find("inner_ring", "recipe 6"));
+  EXPECT_TRUE(memo.find("inner_ring_clamp", "recipe 1"));
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) files += entry.is_regular_file();
+  EXPECT_EQ(files, 5) << "four inner rings and one clamp";
+  EXPECT_EQ(memo.file("inner_ring", "recipe 2").filename().string().size(),
+            std::string("inner_ring-0123456789abcdef.bin").size());
+  // A part file of the builds before versions (NAME.bin) is removed when its part is kept.
+  writeBytes(folder / "inner_ring_clamp.bin", "old");
+  ASSERT_TRUE(memo.keep("inner_ring_clamp", "recipe 2", partOf(31.0)));
+  EXPECT_FALSE(fs::exists(folder / "inner_ring_clamp.bin"));
 }
 
 }  // namespace
