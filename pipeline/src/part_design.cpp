@@ -66,8 +66,8 @@ Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSur
     std::jthread nodeReader([&] {
       try {
         nodesRead = detail::readNodeCache(nodesFile(o, so), key, nodes);
-      } catch (const std::exception&) {
-        nodesRead = 0;  // out of memory part way: the values read are right, the rest recomputed
+      } catch (...) {  // out of memory part way: the values read are right, the rest recomputed
+        nodesRead = 0;
       }
     });
     std::optional<cadgen::SkinSurface> skin = detail::readSkinCache(file, key);

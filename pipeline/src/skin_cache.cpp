@@ -379,13 +379,18 @@ std::string PartCacheFolder::key(const std::string& recipe) const {
 }
 
 fs::path PartCacheFolder::file(const std::string& name, const std::string& recipe) const {
-  return dir_ / (name + "-" + key(recipe).substr(0, 16) + ".bin");
+  return fileOf(name, key(recipe));
+}
+
+fs::path PartCacheFolder::fileOf(const std::string& name, const std::string& key) const {
+  return dir_ / (name + "-" + key.substr(0, 16) + ".bin");
 }
 
 std::optional<cadgen::KeptPart> PartCacheFolder::find(const std::string& name,
                                                       const std::string& recipe) {
-  const fs::path path = file(name, recipe);
-  std::optional<cadgen::KeptPart> kept = readPartCache(path, key(recipe));
+  const std::string k = key(recipe);
+  const fs::path path = fileOf(name, k);
+  std::optional<cadgen::KeptPart> kept = readPartCache(path, k);
   if (kept) {
     std::error_code ec;  // used now: the last to go (a failure only ages it)
     fs::last_write_time(path, fs::file_time_type::clock::now(), ec);
@@ -397,8 +402,9 @@ std::optional<cadgen::KeptPart> PartCacheFolder::find(const std::string& name,
 
 Status PartCacheFolder::keep(const std::string& name, const std::string& recipe,
                              const cadgen::KeptPart& part) {
-  const fs::path path = file(name, recipe);
-  if (Status s = writePartCache(path, key(recipe), part); !s) return s;
+  const std::string k = key(recipe);
+  const fs::path path = fileOf(name, k);
+  if (Status s = writePartCache(path, k, part); !s) return s;
   std::error_code ec;  // to the clock's resolution, not the file system's tick
   fs::last_write_time(path, fs::file_time_type::clock::now(), ec);
   prune(name);

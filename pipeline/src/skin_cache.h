@@ -87,7 +87,8 @@ class PartCacheFolder final : public cadgen::PartMemo {
   std::filesystem::path file(const std::string& name, const std::string& recipe) const;
 
  private:
-  std::string key(const std::string& recipe) const;
+  std::string key(const std::string& recipe) const;  // the SHA-256, asked once per find or keep
+  std::filesystem::path fileOf(const std::string& name, const std::string& key) const;
   void prune(const std::string& name) const;  // all but the kVersions last used
   std::filesystem::path dir_;
   std::string skinKey_;
