@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <tuple>
@@ -55,15 +56,148 @@ std::optional<std::pair<BlockKey, int>> locate(double spacing, long long i, long
                    slot};
 }
 
+// The packed layout (skin_surface.h).
+constexpr std::size_t kSlots = std::size_t(kEdge) * kEdge * kEdge;
+constexpr std::size_t kMaskWords = kSlots / 64;
+using MaskWords = std::array<std::uint64_t, kMaskWords>;
+constexpr std::size_t kMaskOffset = sizeof(double) + 3 * sizeof(std::int32_t);
+constexpr std::size_t kHeadBytes = kMaskOffset + sizeof(MaskWords);
+
+auto rank(const BlockKey& k) {
+  return std::tuple(std::bit_cast<double>(k.spacingBits), k.i, k.j, k.k);
+}
+
+BlockKey packedKey(const char* head) {
+  double spacing = 0.0;
+  std::array<std::int32_t, 3> index{};
+  std::memcpy(&spacing, head, sizeof(double));
+  std::memcpy(index.data(), head + sizeof(double), sizeof(index));
+  return BlockKey{std::bit_cast<std::uint64_t>(spacing), index[0], index[1], index[2]};
+}
+
+MaskWords packedMask(const char* head) {
+  MaskWords mask{};
+  std::memcpy(mask.data(), head + kMaskOffset, sizeof(mask));
+  return mask;
+}
+
+std::size_t valueCount(const MaskWords& mask) {
+  std::size_t n = 0;
+  for (std::uint64_t w : mask) n += std::size_t(std::popcount(w));
+  return n;
+}
+
+bool held(const MaskWords& mask, std::size_t slot) { return (mask[slot / 64] >> (slot % 64)) & 1u; }
+
+// The value of a slot `held` says is there: values are in slot order, so its place is the
+// number of held slots before it.
+float packedValue(const char* head, const MaskWords& mask, std::size_t slot) {
+  std::size_t at =
+      std::size_t(std::popcount(mask[slot / 64] & ((std::uint64_t(1) << (slot % 64)) - 1)));
+  for (std::size_t w = 0; w < slot / 64; ++w) at += std::size_t(std::popcount(mask[w]));
+  float v = 0.0f;
+  std::memcpy(&v, head + kHeadBytes + at * sizeof(float), sizeof(float));
+  return v;
+}
+
+// The slots a packed block holds, into `values` (the others are left as they are).
+void unpack(const char* head, std::array<float, kSlots>& values) {
+  const MaskWords mask = packedMask(head);
+  const char* v = head + kHeadBytes;
+  for (std::size_t s = 0; s < kSlots; ++s)
+    if (held(mask, s)) {
+      std::memcpy(&values[s], v, sizeof(float));
+      v += sizeof(float);
+    }
+}
+
+void appendPacked(std::string& out, const BlockKey& key, const std::array<float, kSlots>& values) {
+  MaskWords mask{};
+  for (std::size_t s = 0; s < kSlots; ++s)
+    if (!std::isnan(values[s])) mask[s / 64] |= std::uint64_t(1) << (s % 64);
+  const double spacing = std::bit_cast<double>(key.spacingBits);
+  const std::array<std::int32_t, 3> index = {key.i, key.j, key.k};
+  out.append(reinterpret_cast<const char*>(&spacing), sizeof(spacing));
+  out.append(reinterpret_cast<const char*>(index.data()), sizeof(index));
+  out.append(reinterpret_cast<const char*>(mask.data()), sizeof(mask));
+  for (std::size_t s = 0; s < kSlots; ++s)
+    if (!std::isnan(values[s]))
+      out.append(reinterpret_cast<const char*>(&values[s]), sizeof(float));
+}
+
+// Packed blocks taken whole from a file, looked up by an open-addressing table of their
+// offsets; read-only once built.
+struct PackedBlocks {
+  static constexpr std::size_t kEmpty = std::numeric_limits<std::size_t>::max();
+  struct Entry {
+    BlockKey key{};
+    std::size_t at = kEmpty;  // the block's head in `bytes`
+  };
+  std::string bytes;
+  std::vector<Entry> table;        // capacity a power of two, at least twice the blocks
+  std::vector<std::size_t> order;  // heads ordered by rank
+  long long values = 0;
+
+  const char* find(const BlockKey& key) const {
+    if (table.empty()) return nullptr;
+    const std::size_t mask = table.size() - 1;
+    for (std::size_t h = BlockKeyHash{}(key)&mask;; h = (h + 1) & mask) {
+      if (table[h].at == kEmpty) return nullptr;
+      if (table[h].key == key) return bytes.data() + table[h].at;
+    }
+  }
+  // Enters the block at `at` unless one of its key is there; false if it was.
+  bool insert(const BlockKey& key, std::size_t at) {
+    const std::size_t mask = table.size() - 1;
+    for (std::size_t h = BlockKeyHash{}(key)&mask;; h = (h + 1) & mask) {
+      if (table[h].at == kEmpty) {
+        table[h] = {key, at};
+        return true;
+      }
+      if (table[h].key == key) return false;
+    }
+  }
+};
+
 }  // namespace
 
 struct SkinNodeStore::Impl {
+  PackedBlocks packed;  // adopted from a file
   tbb::concurrent_unordered_map<BlockKey, std::unique_ptr<AtomicBlock>, BlockKeyHash> blocks;
 
   AtomicBlock& blockAt(const BlockKey& key) {
     if (auto it = blocks.find(key); it != blocks.end()) return *it->second;
     // Two threads may both get here; emplace keeps the first block and discards the other.
     return *blocks.emplace(key, std::make_unique<AtomicBlock>()).first->second;
+  }
+
+  // Whether the packed blocks hold (key, slot).
+  bool packedHolds(const BlockKey& key, std::size_t slot) const {
+    const char* head = packed.find(key);
+    return head && held(packedMask(head), slot);
+  }
+
+  // Every key of either kind, ordered by rank, once.
+  std::vector<BlockKey> keys() const {
+    std::vector<BlockKey> out;
+    out.reserve(packed.order.size() + blocks.size());
+    for (std::size_t at : packed.order) out.push_back(packedKey(packed.bytes.data() + at));
+    for (const auto& [key, block] : blocks)
+      if (!packed.find(key)) out.push_back(key);
+    std::sort(out.begin(), out.end(),
+              [](const BlockKey& a, const BlockKey& b) { return rank(a) < rank(b); });
+    return out;
+  }
+
+  // The values of `key`'s block, packed and new together.
+  void merged(const BlockKey& key, std::array<float, kSlots>& values) const {
+    values.fill(kNotComputed);
+    if (const char* head = packed.find(key)) unpack(head, values);
+    if (auto it = blocks.find(key); it != blocks.end())
+      for (std::size_t s = 0; s < kSlots; ++s) {
+        const float v = it->second->values[s].load(std::memory_order_relaxed);
+        if (!std::isnan(v) && std::isnan(values[s])) values[s] = v;
+      }
   }
 };
 
@@ -75,6 +209,10 @@ std::optional<float> SkinNodeStore::find(double spacingMm, long long i, long lon
   const auto at = locate(spacingMm, i, j, k);
   if (!at) return std::nullopt;
   const auto [key, slot] = *at;
+  if (const char* head = impl_->packed.find(key)) {
+    const MaskWords mask = packedMask(head);
+    if (held(mask, std::size_t(slot))) return packedValue(head, mask, std::size_t(slot));
+  }
   const auto it = impl_->blocks.find(key);
   if (it == impl_->blocks.end()) return std::nullopt;
   const float v = it->second->values[std::size_t(slot)].load(std::memory_order_relaxed);
@@ -86,40 +224,108 @@ void SkinNodeStore::store(double spacingMm, long long i, long long j, long long 
   const auto at = locate(spacingMm, i, j, k);
   if (std::isnan(value) || !at) return;
   const auto [key, slot] = *at;
+  if (impl_->packedHolds(key, std::size_t(slot))) return;  // a value read back is kept
   impl_->blockAt(key).values[std::size_t(slot)].store(value, std::memory_order_relaxed);
   stored_.fetch_add(1, std::memory_order_relaxed);
 }
 
 void SkinNodeStore::forEachBlock(const std::function<void(const Block&)>& visit) const {
-  std::vector<std::pair<BlockKey, const AtomicBlock*>> order;
-  order.reserve(impl_->blocks.size());
-  for (const auto& [key, block] : impl_->blocks) order.emplace_back(key, block.get());
-  const auto rank = [](const BlockKey& k) {
-    return std::tuple(std::bit_cast<double>(k.spacingBits), k.i, k.j, k.k);
-  };
-  std::sort(order.begin(), order.end(),
-            [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
   Block b;
-  for (const auto& [key, block] : order) {
+  for (const BlockKey& key : impl_->keys()) {
     b.spacingMm = std::bit_cast<double>(key.spacingBits);
     b.index = {key.i, key.j, key.k};
-    for (std::size_t s = 0; s < b.values.size(); ++s)
-      b.values[s] = block->values[s].load(std::memory_order_relaxed);
+    impl_->merged(key, b.values);
     visit(b);
   }
 }
 
 long long SkinNodeStore::restore(const Block& b) {
   if (!(b.spacingMm > 0.0) || !std::isfinite(b.spacingMm)) return 0;
-  AtomicBlock& block = impl_->blockAt(
-      BlockKey{std::bit_cast<std::uint64_t>(b.spacingMm), b.index[0], b.index[1], b.index[2]});
+  const BlockKey key{std::bit_cast<std::uint64_t>(b.spacingMm), b.index[0], b.index[1], b.index[2]};
   long long added = 0;
-  for (std::size_t s = 0; s < b.values.size(); ++s)
-    if (!std::isnan(b.values[s]) && std::isnan(block.values[s].load(std::memory_order_relaxed))) {
-      block.values[s].store(b.values[s], std::memory_order_relaxed);
+  AtomicBlock* block = nullptr;
+  for (std::size_t s = 0; s < b.values.size(); ++s) {
+    if (std::isnan(b.values[s]) || impl_->packedHolds(key, s)) continue;
+    if (!block) block = &impl_->blockAt(key);
+    if (std::isnan(block->values[s].load(std::memory_order_relaxed))) {
+      block->values[s].store(b.values[s], std::memory_order_relaxed);
       ++added;
     }
+  }
   return added;
+}
+
+std::optional<long long> SkinNodeStore::adoptPacked(std::string bytes, std::size_t offset,
+                                                    long long count) {
+  if (offset > bytes.size() || count < 0) return std::nullopt;
+  // The layout, checked whole before anything is taken.
+  std::vector<std::size_t> heads;
+  heads.reserve(std::size_t(std::min<long long>(count, (bytes.size() - offset) / kHeadBytes)));
+  std::size_t at = offset;
+  for (long long n = 0; n < count; ++n) {
+    if (bytes.size() - at < kHeadBytes) return std::nullopt;
+    const std::size_t values = valueCount(packedMask(bytes.data() + at));
+    if ((bytes.size() - at - kHeadBytes) / sizeof(float) < values) return std::nullopt;
+    for (std::size_t v = 0; v < values; ++v) {
+      float x = 0.0f;
+      std::memcpy(&x, bytes.data() + at + kHeadBytes + v * sizeof(float), sizeof(float));
+      if (std::isnan(x)) return std::nullopt;
+    }
+    heads.push_back(at);
+    at += kHeadBytes + values * sizeof(float);
+  }
+  if (at != bytes.size()) return std::nullopt;
+
+  if (!impl_->packed.table.empty() || !impl_->blocks.empty()) {
+    // A store that already holds values takes the blocks one by one.
+    long long added = 0;
+    Block b;
+    for (std::size_t head : heads) {
+      const BlockKey key = packedKey(bytes.data() + head);
+      b.spacingMm = std::bit_cast<double>(key.spacingBits);
+      b.index = {key.i, key.j, key.k};
+      b.values.fill(kNotComputed);
+      unpack(bytes.data() + head, b.values);
+      added += restore(b);
+    }
+    return added;
+  }
+  PackedBlocks& p = impl_->packed;
+  p.bytes = std::move(bytes);
+  p.table.assign(std::bit_ceil(std::max<std::size_t>(2 * heads.size(), 2)), PackedBlocks::Entry{});
+  p.order.clear();
+  p.values = 0;
+  for (std::size_t head : heads) {
+    const BlockKey key = packedKey(p.bytes.data() + head);
+    const double spacing = std::bit_cast<double>(key.spacingBits);
+    if (!(spacing > 0.0) || !std::isfinite(spacing) || !p.insert(key, head)) continue;
+    p.order.push_back(head);
+    p.values += static_cast<long long>(valueCount(packedMask(p.bytes.data() + head)));
+  }
+  std::sort(p.order.begin(), p.order.end(), [&](std::size_t a, std::size_t b) {
+    return rank(packedKey(p.bytes.data() + a)) < rank(packedKey(p.bytes.data() + b));
+  });
+  return p.values;
+}
+
+std::pair<std::string, long long> SkinNodeStore::pack() const {
+  const PackedBlocks& p = impl_->packed;
+  std::string out;
+  out.reserve(p.bytes.size() + impl_->blocks.size() * (kHeadBytes + 64 * sizeof(float)));
+  std::array<float, kSlots> values{};
+  long long count = 0;
+  for (const BlockKey& key : impl_->keys()) {
+    ++count;
+    const char* head = p.find(key);
+    if (head && impl_->blocks.find(key) == impl_->blocks.end()) {
+      // Untouched since it was read: its bytes as they are.
+      out.append(head, kHeadBytes + valueCount(packedMask(head)) * sizeof(float));
+      continue;
+    }
+    impl_->merged(key, values);
+    appendPacked(out, key, values);
+  }
+  return {std::move(out), count};
 }
 
 void SkinNodeStore::swap(SkinNodeStore& other) noexcept {
@@ -130,7 +336,7 @@ void SkinNodeStore::swap(SkinNodeStore& other) noexcept {
 }
 
 long long SkinNodeStore::nodeCount() const {
-  long long n = 0;
+  long long n = impl_->packed.values;
   for (const auto& [key, block] : impl_->blocks)
     for (const std::atomic<float>& v : block->values)
       n += !std::isnan(v.load(std::memory_order_relaxed));

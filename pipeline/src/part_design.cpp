@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <memory>
 #include <system_error>
 #include <thread>
 
@@ -89,13 +90,45 @@ Result<cadgen::SkinSurface> closedSkin(const Mesh& scanMm, const cadgen::SkinSur
   return skin;
 }
 
-// Keeps the node distances the parts on `skin` needed, read back and new, for the next run.
-Status keepNodes(const cadgen::SkinSurface& skin, const cadgen::SkinSurfaceOptions& so,
-                 const PartDesignOptions& o, PartDesignNotes& notes) {
-  notes.nodesComputed += skin.nodes().storedSince();
-  if (o.skinCacheDir.empty() || skin.nodes().storedSince() == 0) return {};
-  return detail::writeNodeCache(nodesFile(o, so), skinKey(o.scanKey, so), skin.nodes());
-}
+// The node distances the parts on a skin needed, read back and new, kept for the next run: each
+// file (27 MB, 0.2 s on subject_a) is written on a thread of its own, beside the part files.
+class NodeWrites {
+ public:
+  void start(std::shared_ptr<const cadgen::SkinSurface> skin, const cadgen::SkinSurfaceOptions& so,
+             const PartDesignOptions& o, PartDesignNotes& notes) {
+    notes.nodesComputed += skin->nodes().storedSince();
+    if (o.skinCacheDir.empty() || skin->nodes().storedSince() == 0) return;
+    auto job = std::make_unique<Job>();
+    Status* status = &job->status;
+    job->thread = std::jthread(
+        [skin = std::move(skin), status, file = nodesFile(o, so), key = skinKey(o.scanKey, so)] {
+          try {
+            *status = detail::writeNodeCache(file, key, skin->nodes());
+          } catch (const std::exception& e) {
+            *status =
+                fail(ErrorCode::OutputWriteFailed, fmt::format("{}: {}", file.string(), e.what()));
+          }
+        });
+    jobs_.push_back(std::move(job));
+  }
+  // Waits for every file; the first error.
+  Status finish() {
+    Status first;
+    for (const std::unique_ptr<Job>& job : jobs_) {
+      if (job->thread.joinable()) job->thread.join();
+      if (first && !job->status) first = job->status;
+    }
+    jobs_.clear();
+    return first;
+  }
+
+ private:
+  struct Job {
+    Status status;
+    std::jthread thread;  // declared last: joined before `status` goes
+  };
+  std::vector<std::unique_ptr<Job>> jobs_;
+};
 
 // The part set on `skin`, with the parts kept beside it when there is a cache.
 Result<cadgen::PartSet> partsOn(const cadgen::SkinSurface& skin,
@@ -128,17 +161,17 @@ std::string failedNames(const PartsManifest& m) {
   return fmt::format("{}", fmt::join(names, ", "));
 }
 
-}  // namespace
-
-Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
-                                    const PartDesignOptions& o, const ProgressCallback& progress,
-                                    PartDesignNotes* notesOut) {
+// designParts, leaving the node files to `writes`.
+Result<cadgen::PartSet> designPartsWith(const Mesh& scanMm, const cadgen::PartLayout& layout,
+                                        const PartDesignOptions& o,
+                                        const ProgressCallback& progress, PartDesignNotes* notesOut,
+                                        NodeWrites& writes) {
   PartDesignNotes notes;
-  Result<cadgen::SkinSurface> skin = closedSkin(scanMm, o.skin, o, progress, notes);
-  if (!skin) return std::unexpected(skin.error());
+  Result<cadgen::SkinSurface> closed = closedSkin(scanMm, o.skin, o, progress, notes);
+  if (!closed) return std::unexpected(closed.error());
+  const auto skin = std::make_shared<const cadgen::SkinSurface>(std::move(*closed));
   Result<cadgen::PartSet> set = partsOn(*skin, o.skin, layout, o, progress, notes);
-  if (set)
-    if (Status s = keepNodes(*skin, o.skin, o, notes); !s) return std::unexpected(s.error());
+  if (set) writes.start(skin, o.skin, o, notes);
   // A filled scan is the scan itself wherever it had skin and is closed in seconds; the wrap
   // takes about a minute but rounds every crease and lid below its 2.5 mm radius. Where the
   // filled scan leaves a part failing (a patch's crease under a band), the whole set is built
@@ -149,12 +182,12 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
   if (set && mayWrap && filled && !allPartsPassed(set->manifest)) {
     cadgen::SkinSurfaceOptions wrapOptions = o.skin;
     wrapOptions.closure = cadgen::SkinClosure::AlphaWrap;
-    Result<cadgen::SkinSurface> wrapped = closedSkin(scanMm, wrapOptions, o, progress, notes);
-    if (!wrapped) return std::unexpected(wrapped.error());
+    Result<cadgen::SkinSurface> closedWrap = closedSkin(scanMm, wrapOptions, o, progress, notes);
+    if (!closedWrap) return std::unexpected(closedWrap.error());
+    const auto wrapped = std::make_shared<const cadgen::SkinSurface>(std::move(*closedWrap));
     Result<cadgen::PartSet> again = partsOn(*wrapped, wrapOptions, layout, o, progress, notes);
     if (!again) return std::unexpected(again.error());
-    if (Status s = keepNodes(*wrapped, wrapOptions, o, notes); !s)
-      return std::unexpected(s.error());
+    writes.start(wrapped, wrapOptions, o, notes);
     const std::string onFilled =
         fmt::format("on the filled scan ({}) {} part{} failed ({})", skin->report().method,
                     set->manifest.failures.size(), set->manifest.failures.size() == 1 ? "" : "s",
@@ -169,6 +202,17 @@ Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout
     }
   }
   if (notesOut) *notesOut = notes;
+  return set;
+}
+
+}  // namespace
+
+Result<cadgen::PartSet> designParts(const Mesh& scanMm, const cadgen::PartLayout& layout,
+                                    const PartDesignOptions& o, const ProgressCallback& progress,
+                                    PartDesignNotes* notes) {
+  NodeWrites writes;
+  Result<cadgen::PartSet> set = designPartsWith(scanMm, layout, o, progress, notes, writes);
+  if (Status s = writes.finish(); !s && set) return std::unexpected(s.error());
   return set;
 }
 
@@ -194,33 +238,50 @@ Status writePartSet(const fs::path& dir, cadgen::PartSet& set) {
     return fail(ErrorCode::OutputWriteFailed,
                 fmt::format("{}: cannot create the output folder ({})", (dir / "parts").string(),
                             ec.message()));
+  // The assembly holds every part through the gate; it is written (about half a second for
+  // nine parts) on a second thread while the part files are.
   std::vector<io::AssemblyPart> assembly;
-  for (std::size_t i = 0; i < set.parts.size(); ++i) {
-    cadgen::GeneratedPart& part = set.parts[i];
-    PartRecord& record = set.manifest.parts[i];
-    record.file.clear();
-    const fs::path stl = fs::path("parts") / (record.name + ".stl");
-    const fs::path rejected = dir / "rejected" / (record.name + ".stl");
-    if (!record.gate.passed()) {
-      // Never written as a final file; kept under rejected/ so the cause can be looked at
-      // (`exofit check rejected/NAME.stl` names where), and a stale printable file is removed.
-      fs::remove(dir / stl, ec);
-      fs::create_directories(rejected.parent_path(), ec);
-      if (Status s = io::writeMesh(rejected, part.mesh); !s) return s;
-      continue;
+  for (std::size_t i = 0; i < set.parts.size(); ++i)
+    if (set.manifest.parts[i].gate.passed())
+      assembly.push_back({set.manifest.parts[i].name, &set.parts[i].mesh, Rigid3::Identity()});
+  Status assemblyWritten;
+  {
+    std::jthread assemblyWriter;
+    if (!assembly.empty())
+      assemblyWriter = std::jthread([&] {
+        try {
+          assemblyWritten = io::writeAssembly3mf(dir / "assembly.3mf", assembly);
+        } catch (const std::exception& e) {
+          assemblyWritten = fail(ErrorCode::OutputWriteFailed,
+                                 fmt::format("{}: {}", (dir / "assembly.3mf").string(), e.what()));
+        }
+      });
+    for (std::size_t i = 0; i < set.parts.size(); ++i) {
+      const cadgen::GeneratedPart& part = set.parts[i];
+      PartRecord& record = set.manifest.parts[i];
+      record.file.clear();
+      const fs::path stl = fs::path("parts") / (record.name + ".stl");
+      const fs::path rejected = dir / "rejected" / (record.name + ".stl");
+      if (!record.gate.passed()) {
+        // Never written as a final file; kept under rejected/ so the cause can be looked at
+        // (`exofit check rejected/NAME.stl` names where), and a stale printable file is
+        // removed.
+        fs::remove(dir / stl, ec);
+        fs::create_directories(rejected.parent_path(), ec);
+        if (Status s = io::writeMesh(rejected, part.mesh); !s) return s;
+        continue;
+      }
+      fs::remove(rejected, ec);
+      if (Status s = io::writeMesh(dir / stl, part.mesh); !s) return s;
+      record.file = stl.generic_string();
+      set.parts[i].record.file = record.file;
+      if (part.gapMap) {
+        if (Status s = io::writeMesh(dir / "parts" / (record.name + "_gap.ply"), *part.gapMap); !s)
+          return s;
+      }
     }
-    fs::remove(rejected, ec);
-    if (Status s = io::writeMesh(dir / stl, part.mesh); !s) return s;
-    record.file = stl.generic_string();
-    part.record.file = record.file;
-    if (part.gapMap) {
-      if (Status s = io::writeMesh(dir / "parts" / (record.name + "_gap.ply"), *part.gapMap); !s)
-        return s;
-    }
-    assembly.push_back({record.name, &part.mesh, Rigid3::Identity()});
-  }
-  if (!assembly.empty())
-    if (Status s = io::writeAssembly3mf(dir / "assembly.3mf", assembly); !s) return s;
+  }  // the assembly's writer has finished here
+  if (!assemblyWritten) return assemblyWritten;
   return io::writePartsJson(dir / "parts.json", set.manifest);
 }
 
@@ -228,9 +289,15 @@ Result<cadgen::PartSet> designAndWriteParts(const Mesh& scanMm, const SubjectPar
                                             const fs::path& dir, const PartDesignOptions& o,
                                             const ProgressCallback& progress,
                                             PartDesignNotes* notes) {
-  Result<cadgen::PartSet> set = designParts(scanMm, parameters, o, progress, notes);
+  Result<cadgen::PartLayout> layout = cadgen::layoutFromParameters(parameters);
+  if (!layout) return std::unexpected(layout.error());
+  NodeWrites writes;  // the node files are written while the part files are
+  Result<cadgen::PartSet> set = designPartsWith(scanMm, *layout, o, progress, notes, writes);
+  Status written = set ? writePartSet(dir, *set) : Status{};
+  Status nodes = writes.finish();
   if (!set) return set;
-  if (Status s = writePartSet(dir, *set); !s) return std::unexpected(s.error());
+  if (!written) return std::unexpected(written.error());
+  if (!nodes) return std::unexpected(nodes.error());
   return set;
 }
 

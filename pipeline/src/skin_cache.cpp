@@ -101,16 +101,11 @@ Status writeFramed(const fs::path& path, std::string_view magic, json header,
   return writeFileAtomically(path, std::string(magic) + header.dump() + "\n" + payload);
 }
 
-// A stored block: spacing (float64), index (3 × int32), which of its 512 nodes hold a value
-// (8 × uint64, bit s of word s / 64), then those values (float32) in slot order. Nodes sit
-// sparsely in a block (a part's narrow band, its mesher's corner samples 8 voxels apart): on
-// subject_a 4.3 M values fill 7 % of their blocks' slots.
-using Block = cadgen::SkinNodeStore::Block;
-constexpr std::size_t kSlots = std::tuple_size_v<decltype(Block::values)>;
-constexpr std::size_t kMaskWords = kSlots / 64;
-using MaskWords = std::array<std::uint64_t, kMaskWords>;
-constexpr std::size_t kMaskOffset = sizeof(double) + 3 * sizeof(std::int32_t);
-constexpr std::size_t kBlockHeadBytes = kMaskOffset + sizeof(MaskWords);
+// A stored block is the node store's packed form (cadgen::SkinNodeStore): spacing (float64),
+// index (3 × int32), which of its 512 nodes hold a value (8 × uint64, bit s of word s / 64),
+// then those values (float32) in slot order. Nodes sit sparsely in a block (a part's narrow
+// band, its mesher's corner samples 8 voxels apart): on subject_a 4.3 M values fill 7 % of
+// their blocks' slots.
 
 // A mesh's vertices (float64) and faces (int32), as the machine holds them.
 std::string meshBytes(const Mesh& mesh) {
@@ -270,65 +265,18 @@ Status writeSkinCache(const fs::path& path, const std::string& key,
 
 long long readNodeCache(const fs::path& path, const std::string& key,
                         cadgen::SkinNodeStore& store) {
-  const std::optional<Framed> framed = readFramed(path, kNodesMagic, key);
+  std::optional<Framed> framed = readFramed(path, kNodesMagic, key);
   if (!framed) return 0;
   const auto count = framed->header.find("blocks");
   if (count == framed->header.end() || !count->is_number_integer()) return 0;
-  const long long n = count->get<long long>();
-  const std::string_view payload = framed->payload();
-  if (n < 0 || payload.size() < std::size_t(n) * kBlockHeadBytes) return 0;
-  // Each block's head and values, walked once to check the layout before any value goes in
-  // the store, then read.
-  const auto walk = [&](const std::function<void(std::size_t head, const MaskWords&)>& visit) {
-    std::size_t at = 0;
-    for (long long k = 0; k < n; ++k) {
-      if (payload.size() - at < kBlockHeadBytes) return false;
-      MaskWords mask{};
-      std::memcpy(mask.data(), payload.data() + at + kMaskOffset, sizeof(mask));
-      std::size_t values = 0;
-      for (std::uint64_t w : mask) values += std::size_t(std::popcount(w));
-      if (payload.size() - at - kBlockHeadBytes < values * sizeof(float)) return false;
-      if (visit) visit(at, mask);
-      at += kBlockHeadBytes + values * sizeof(float);
-    }
-    return at == payload.size();
-  };
-  if (!walk({})) return 0;
-  long long added = 0;
-  Block b;
-  walk([&](std::size_t head, const MaskWords& mask) {
-    std::memcpy(&b.spacingMm, payload.data() + head, sizeof(double));
-    std::memcpy(b.index.data(), payload.data() + head + sizeof(double), 3 * sizeof(std::int32_t));
-    const char* value = payload.data() + head + kBlockHeadBytes;
-    for (std::size_t s = 0; s < kSlots; ++s) {
-      b.values[s] = std::numeric_limits<float>::quiet_NaN();
-      if (!((mask[s / 64] >> (s % 64)) & 1u)) continue;
-      std::memcpy(&b.values[s], value, sizeof(float));
-      value += sizeof(float);
-    }
-    added += store.restore(b);
-  });
-  return added;
+  // The payload is the store's packed form; the store keeps the bytes and reads them in place.
+  const std::size_t at = framed->payloadAt;
+  return store.adoptPacked(std::move(framed->bytes), at, count->get<long long>()).value_or(0);
 }
 
 Status writeNodeCache(const fs::path& path, const std::string& key,
                       const cadgen::SkinNodeStore& store) {
-  std::string payload;
-  long long count = 0;
-  auto put = [&](const void* p, std::size_t size) {
-    payload.append(static_cast<const char*>(p), size);
-  };
-  store.forEachBlock([&](const Block& b) {
-    ++count;
-    MaskWords mask{};
-    for (std::size_t s = 0; s < kSlots; ++s)
-      if (!std::isnan(b.values[s])) mask[s / 64] |= std::uint64_t(1) << (s % 64);
-    put(&b.spacingMm, sizeof(double));
-    put(b.index.data(), 3 * sizeof(std::int32_t));
-    put(mask.data(), sizeof(mask));
-    for (std::size_t s = 0; s < kSlots; ++s)
-      if (!std::isnan(b.values[s])) put(&b.values[s], sizeof(float));
-  });
+  auto [payload, count] = store.pack();
   return writeFramed(path, kNodesMagic, {{"key", key}, {"blocks", count}}, payload);
 }
 

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -154,6 +155,62 @@ TEST(SkinNodeStore, KeepsOneValuePerNodeOfEachSpacingAndSnapshotsInOrder) {
   EXPECT_EQ(other.find(1.0, -1, -9, 17), 2.5f);
   EXPECT_FALSE(other.find(1.0, 7, 7, 7));
   EXPECT_EQ(other.storedSince(), 0);
+}
+
+// A store read from packed bytes answers from them in place; values added after it are packed
+// with them into the bytes a store holding all of them from the start gives; bytes that are
+// not exactly the blocks they claim, or carry a NaN value, are refused whole.
+TEST(SkinNodeStore, TakesPackedBlocksAsTheyAreAndPacksThemBackWithNewValues) {
+  SkinNodeStore all;
+  all.store(1.0, -1, -9, 17, 2.5f);
+  all.store(1.0, 7, 7, 7, 0.25f);
+  all.store(2.0, 3, 4, 5, -4.0f);
+  SkinNodeStore first;  // the first two values only, as an earlier run kept them
+  first.store(1.0, -1, -9, 17, 2.5f);
+  first.store(1.0, 7, 7, 7, 0.25f);
+  const auto [bytes, blocks] = first.pack();
+  EXPECT_EQ(blocks, 2);
+
+  SkinNodeStore read;
+  const std::string prefix = "header\n";
+  EXPECT_EQ(read.adoptPacked(prefix + bytes, prefix.size(), blocks), 2);
+  EXPECT_EQ(read.find(1.0, -1, -9, 17), 2.5f);
+  EXPECT_EQ(read.find(1.0, 7, 7, 7), 0.25f);
+  EXPECT_FALSE(read.find(1.0, 7, 7, 6)) << "an empty slot of a packed block";
+  EXPECT_EQ(read.nodeCount(), 2);
+  read.store(1.0, 7, 7, 7, 9.0f);  // a value read back is kept
+  EXPECT_EQ(read.find(1.0, 7, 7, 7), 0.25f);
+  read.store(1.0, 7, 7, 6, 1.5f);   // a new value in a packed block
+  read.store(2.0, 3, 4, 5, -4.0f);  // and in a new block
+  EXPECT_EQ(read.find(1.0, 7, 7, 6), 1.5f);
+  EXPECT_EQ(read.nodeCount(), 4);
+  EXPECT_EQ(read.storedSince(), 2);
+  all.store(1.0, 7, 7, 6, 1.5f);
+  EXPECT_EQ(read.pack(), all.pack()) << "equal stores give equal bytes";
+  std::vector<SkinNodeStore::Block> visited;
+  read.forEachBlock([&](const SkinNodeStore::Block& b) { visited.push_back(b); });
+  ASSERT_EQ(visited.size(), 3u);
+  EXPECT_EQ(visited[1].values[7 * 64 + 7 * 8 + 6], 1.5f);
+  EXPECT_EQ(visited[1].values[7 * 64 + 7 * 8 + 7], 0.25f);
+
+  // Into a store that already holds values: block by block, a value held kept.
+  SkinNodeStore held;
+  held.store(1.0, 7, 7, 7, 9.0f);
+  EXPECT_EQ(held.adoptPacked(bytes, 0, blocks), 1);
+  EXPECT_EQ(held.find(1.0, 7, 7, 7), 9.0f);
+  EXPECT_EQ(held.find(1.0, -1, -9, 17), 2.5f);
+
+  SkinNodeStore refused;
+  EXPECT_FALSE(refused.adoptPacked(bytes, 0, blocks + 1)) << "fewer blocks than claimed";
+  EXPECT_FALSE(refused.adoptPacked(bytes, 0, blocks - 1)) << "bytes left over";
+  EXPECT_FALSE(refused.adoptPacked(bytes.substr(0, bytes.size() - 2), 0, blocks)) << "cut";
+  EXPECT_FALSE(refused.adoptPacked(bytes, bytes.size() + 1, 0)) << "offset past the end";
+  std::string nan = bytes;
+  const float q = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan.data() + nan.size() - sizeof(float), &q, sizeof(float));
+  EXPECT_FALSE(refused.adoptPacked(nan, 0, blocks)) << "a NaN value";
+  EXPECT_EQ(refused.nodeCount(), 0);
+  EXPECT_EQ(refused.adoptPacked(std::string(), 0, 0), 0) << "no blocks at all";
 }
 
 // Two parts' fields over overlapping boxes read the nodes they share from the skin's store: the

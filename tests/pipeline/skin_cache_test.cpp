@@ -129,6 +129,22 @@ TEST(SkinCache, NodeDistancesReadBackBitForBitAndSpareTheSkinItsQueries) {
     for (double y = -35.0; y <= 35.0; y += 4.1)
       EXPECT_EQ(field.signedDistanceMm({x, y, 1.3}), values[k++]) << x << " " << y;
   EXPECT_EQ(field.exactQueries(), 0) << "every node came from the file";
+
+  // Nodes a later run adds are kept with those read back: the file written then is the one a
+  // store that computed them all gives.
+  const Eigen::AlignedBox3d wider(Eigen::Vector3d(-40, -40, -8), Eigen::Vector3d(40, 40, 16));
+  const cadgen::SkinDistanceField more(again, wider);
+  const cadgen::SkinDistanceField fresh(skin, wider);
+  for (double x = -35.0; x <= 35.0; x += 3.7)
+    for (double z = -6.0; z <= 15.0; z += 2.9) {
+      EXPECT_EQ(more.signedDistanceMm({x, 2.0, z}), fresh.signedDistanceMm({x, 2.0, z}));
+    }
+  EXPECT_GT(more.exactQueries(), 0);
+  const fs::path rewritten = dir.path() / "rewritten.bin";
+  const fs::path direct = dir.path() / "direct.bin";
+  ASSERT_TRUE(writeNodeCache(rewritten, "key-1", again.nodes()));
+  ASSERT_TRUE(writeNodeCache(direct, "key-1", skin.nodes()));
+  EXPECT_EQ(bytesOf(rewritten), bytesOf(direct));
 }
 
 // A part kept between runs reads back as it was stored: the mesh bit for bit and every figure of

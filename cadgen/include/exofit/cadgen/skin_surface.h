@@ -59,7 +59,11 @@ struct SkinReport {
 // pipeline keeps it between runs, so that a re-run after a landmark override asks the skin only
 // for nodes no earlier run needed. Values are the skin's own (as float), so a part built from
 // stored values is bit-identical to one built from fresh queries. find and store are
-// thread-safe; forEachBlock and restore must not run while parts are built.
+// thread-safe; forEachBlock, restore, adoptPacked and pack must not run while parts are built.
+//
+// The packed form of a block (the node file's, docs/formats.md): its spacing (float64), index
+// (3 × int32), a mask of the slots that hold a value (8 × uint64, bit s of word s / 64), then
+// those values (float32) in slot order; blocks one after another.
 class SkinNodeStore {
  public:
   static constexpr int kBlockEdge = 8;  // nodes per block edge
@@ -89,6 +93,15 @@ class SkinNodeStore {
   // Adds the computed values of `block` (a value already held is kept); returns how many it
   // added.
   long long restore(const Block& block);
+  // Takes `count` packed blocks, `bytes` from `offset` on, as they are: find reads their values
+  // in place and pack copies them back, so a store read from a file costs the file's bytes, not
+  // a decoded block per slot (these blocks are 7 % full). A block of a bad spacing or one
+  // already held is left out. nullopt, and nothing taken, when the bytes are not exactly
+  // `count` packed blocks or a value is NaN; else the number of values added.
+  std::optional<long long> adoptPacked(std::string bytes, std::size_t offset, long long count);
+  // Every block packed, ordered by spacing and index (equal stores give equal bytes), and the
+  // number of blocks.
+  std::pair<std::string, long long> pack() const;
   // Exchanges the values (and the count of values added by store()) with `other`: a store
   // read on another thread joins its skin in one step.
   void swap(SkinNodeStore& other) noexcept;
