@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 find_package(fmt REQUIRED)
+find_package(ZLIB REQUIRED)
 exofit_module(core
   SOURCES
     src/anatomy.cpp
@@ -12,6 +13,7 @@ exofit_module(core
     src/mesh.cpp
     src/mesh_validation.cpp
     src/part_report.cpp
+    src/png.cpp
     src/parameter_inputs.cpp
     src/progress.cpp
     src/quality_flag.cpp
@@ -20,4 +22,4 @@ exofit_module(core
     src/transform.cpp
     src/units.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS fmt::fmt ZLIB::ZLIB)

@@ -5,7 +5,7 @@
 # to this module.
 find_package(fmt REQUIRED)
 find_package(TBB REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 # VTK (pulled in by PCL) needs MPI's C target before PCL is searched.
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree)
@@ -21,6 +21,6 @@ exofit_module(landmarks
     src/mesh_queries.cpp
     src/surface_sample.cpp
   PUBLIC_DEPS exofit::core
-  PRIVATE_DEPS fmt::fmt TBB::tbb opencv_core opencv_imgproc opencv_imgcodecs ${PCL_LIBRARIES})
+  PRIVATE_DEPS fmt::fmt TBB::tbb opencv_core opencv_imgproc ${PCL_LIBRARIES})
 target_include_directories(exofit_landmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(exofit_landmarks PRIVATE ${PCL_DEFINITIONS})

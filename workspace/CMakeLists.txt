@@ -6,7 +6,7 @@ find_package(CGAL REQUIRED)
 find_package(TBB QUIET)
 include(CGAL_TBB_support)
 find_package(fmt REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 exofit_module(workspace
   SOURCES
@@ -22,7 +22,7 @@ exofit_module(workspace
     src/low_discrepancy.cpp
     src/mesh_boolean.cpp
   PUBLIC_DEPS exofit::core exofit::kinematics
-  PRIVATE_DEPS CGAL::CGAL TBB::tbb fmt::fmt ${OpenCV_LIBS})
+  PRIVATE_DEPS CGAL::CGAL TBB::tbb fmt::fmt opencv_core opencv_imgproc)
 if(TARGET CGAL::TBB_support)
   target_link_libraries(exofit_workspace PRIVATE CGAL::TBB_support)
 endif()

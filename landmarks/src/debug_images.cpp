@@ -6,10 +6,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "exofit/core/atomic_file.h"
+#include "exofit/core/png.h"
 #include "mesh_queries.h"
 
 namespace exofit::landmarks {
@@ -65,8 +65,12 @@ Canvas canvasOf(const Image2& img, const std::function<cv::Vec3b(float)>& colour
 
 Result<DebugPicture> encode(std::string name, const cv::Mat& image) {
   DebugPicture picture{std::move(name), image.cols, image.rows, {}};
-  if (!cv::imencode(".png", image, picture.png))
+  const std::string png = image.depth() == CV_8U ? encodePng(image.ptr(), image.cols, image.rows,
+                                                             image.channels(), image.step)
+                                                 : std::string();
+  if (png.empty())
     return fail(ErrorCode::OutputWriteFailed, picture.name + ": PNG encoding failed");
+  picture.png.assign(png.begin(), png.end());
   return picture;
 }
 

@@ -9,11 +9,11 @@
 #include <cctype>
 #include <cmath>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "exofit/core/atomic_file.h"
+#include "exofit/core/png.h"
 
 namespace exofit::workspace {
 
@@ -128,9 +128,8 @@ std::vector<unsigned char> renderPng(std::span<const FitCurve> curves, const Fit
     text(fmt::format("P(0) = {:.3f}, P(1) = {:.3f}", curves[i].p0, curves[i].p1),
          {x + 50, y + static_cast<int>(28 * scale * 2)}, scale * 1.0, black, false);
   }
-  std::vector<unsigned char> png;
-  cv::imencode(".png", img, png);
-  return png;
+  const std::string png = encodePng(img.ptr(), img.cols, img.rows, img.channels(), img.step);
+  return std::vector<unsigned char>(png.begin(), png.end());
 }
 
 }  // namespace
