@@ -19,7 +19,8 @@ struct FaceGap {
 };
 
 std::vector<FaceGap> classify(const Mesh& part, const SkinSurface& skin, const GapTarget& target,
-                              double thickness, const FitOptions& o) {
+                              double thickness, const FitOptions& o,
+                              const SkinDistanceField* known) {
   std::vector<FaceGap> out(static_cast<std::size_t>(part.faceCount()));
   tbb::parallel_for(std::size_t(0), out.size(), [&](std::size_t f) {
     const Eigen::Index i = static_cast<Eigen::Index>(f);
@@ -31,14 +32,23 @@ std::vector<FaceGap> classify(const Mesh& part, const SkinSurface& skin, const G
     g.area = 0.5 * n.norm();
     if (g.area <= 0.0) return;
     const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+    g.target = target(centroid);
+    // A NaN target: the face belongs to no skin-fitted surface (a boss, a ring bore, a cut).
+    if (!std::isfinite(g.target)) return;
+    // A face farther from the skin than an inner one can be (the outer surface) needs no exact
+    // query to say so: 0.9 of a re-run's 12 CPU-s went to these queries.
+    if (known)
+      if (const std::optional<double> below = known->knownLowerBoundMm(centroid);
+          below && *below >= g.target + 0.5 * thickness) {
+        g.gap = *below;
+        return;
+      }
     const auto [gap, q] = skin.signedDistanceAndClosestMm(centroid);
     const Eigen::Vector3d toward = q - centroid;
     g.gap = gap;
-    g.target = target(centroid);
     const double len = toward.norm();
     const bool facing = len > 1e-9 && n.normalized().dot(toward / len) >= o.facingCos;
-    // A NaN target: the face belongs to no skin-fitted surface (a boss, a ring bore, a cut).
-    g.inner = facing && std::isfinite(g.target) && g.gap < g.target + 0.5 * thickness;
+    g.inner = facing && g.gap < g.target + 0.5 * thickness;
   });
   return out;
 }
@@ -56,11 +66,11 @@ double quantile(const std::vector<std::pair<double, double>>& sorted, double tot
 }  // namespace
 
 FitStatistics measureFit(const Mesh& part, const SkinSurface& skin, const GapTarget& target,
-                         double thicknessMm, const FitOptions& o) {
+                         double thicknessMm, const FitOptions& o, const SkinDistanceField* known) {
   FitStatistics s;
   s.toleranceMm = o.toleranceMm;
   s.requiredFraction = o.requiredFraction;
-  const std::vector<FaceGap> faces = classify(part, skin, target, thicknessMm, o);
+  const std::vector<FaceGap> faces = classify(part, skin, target, thicknessMm, o, known);
   std::vector<std::pair<double, double>> gaps;  // (gap, area)
   double sum = 0.0, within = 0.0, targetSum = 0.0;
   for (const FaceGap& g : faces) {
@@ -85,8 +95,8 @@ FitStatistics measureFit(const Mesh& part, const SkinSurface& skin, const GapTar
 }
 
 Mesh gapMap(const Mesh& part, const SkinSurface& skin, const GapTarget& target, double thicknessMm,
-            const FitOptions& o) {
-  const std::vector<FaceGap> faces = classify(part, skin, target, thicknessMm, o);
+            const FitOptions& o, const SkinDistanceField* known) {
+  const std::vector<FaceGap> faces = classify(part, skin, target, thicknessMm, o, known);
   std::vector<double> deviation(static_cast<std::size_t>(part.vertexCount()), 0.0);
   std::vector<double> weight(deviation.size(), 0.0);
   for (std::size_t f = 0; f < faces.size(); ++f) {

@@ -311,8 +311,8 @@ Result<GeneratedPart> realisePart(const PartModel& model, const SkinSurface& ski
         return std::numeric_limits<double>::quiet_NaN();
       return t.innerMm;
     };
-    kept.fit = measureFit(kept.mesh, skin, target, w);
-    if (options.gapMaps) gaps = gapMap(kept.mesh, skin, target, w);
+    kept.fit = measureFit(kept.mesh, skin, target, w, {}, field.get());
+    if (options.gapMaps) gaps = gapMap(kept.mesh, skin, target, w, {}, field.get());
   }
   if (memoised)
     if (Status s = memo->keep(model.name, recipe, kept); !s)

@@ -400,6 +400,26 @@ double SkinDistanceField::node(long long i, long long j, long long k) const {
   return v;
 }
 
+std::optional<double> SkinDistanceField::knownLowerBoundMm(const Eigen::Vector3d& p) const {
+  std::array<long long, 3> g{};
+  for (int a = 0; a < 3; ++a) {
+    const double u = std::round(p[a] / spacing_);
+    if (!(std::abs(u) < 1e15)) return std::nullopt;
+    g[std::size_t(a)] = static_cast<long long>(u);
+  }
+  const Eigen::Vector3d at = spacing_ * Eigen::Vector3d(double(g[0]), double(g[1]), double(g[2]));
+  float v = kNotComputed;
+  const long long i = g[0] - first_[0], j = g[1] - first_[1], k = g[2] - first_[2];
+  if (i >= 0 && j >= 0 && k >= 0 && i < nx_ && j < ny_ && k < nz_)
+    v = values_[std::size_t((i * ny_ + j) * nz_ + k)].load(std::memory_order_relaxed);
+  if (std::isnan(v))
+    if (const std::optional<float> stored = skin_.nodes().find(spacing_, g[0], g[1], g[2]))
+      v = *stored;
+  if (std::isnan(v)) return std::nullopt;
+  // The node's value is the exact distance rounded to float (a relative 6e-8); 1e-4 mm covers it.
+  return double(v) - (p - at).norm() - 1e-4 - 1e-6 * std::abs(double(v));
+}
+
 std::optional<SkinDistanceField::Cell> SkinDistanceField::cellOf(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d u = (p - origin_) / spacing_;
   const long long i = static_cast<long long>(std::floor(u.x()));

@@ -136,6 +136,45 @@ TEST(OffsetShell, RegionShellIsAGatedFittedPart) {
   EXPECT_GE(fit.fractionWithinTolerance, 0.95);
   // The inner surface is the cap of the r = 42 sphere above z ≈ 10: 2π·42·(42 − 10·42/40).
   EXPECT_NEAR(fit.innerAreaMm2, 2 * pi * 42 * (42 - 10.5), 0.1 * 2 * pi * 42 * 31.5);
+
+  // With a field whose nodes round the shell are known (the part's own, in cadgen), faces
+  // certainly not inner skip the exact query: the statistics are the same to the bit.
+  const SkinDistanceField field(*skin, bounds);
+  long long bounded = 0, outer = 0;
+  for (Eigen::Index i = 0; i < shell->vertexCount(); ++i) {
+    const Eigen::Vector3d v = shell->vertices.row(i).transpose();
+    const double exact = skin->signedDistanceMm(v);
+    (void)field.signedDistanceMm(v);
+    const std::optional<double> below = field.knownLowerBoundMm(v);
+    ASSERT_TRUE(below);
+    EXPECT_LE(*below, exact) << "a lower bound";
+    EXPECT_GE(*below, exact - 1.74) << "within a cell's diagonal (the node is within half of it)";
+    outer += exact > 4.0;
+    bounded += *below >= 2.0 + 1.5;
+  }
+  EXPECT_GT(bounded, outer / 2) << "most of the outer surface is bounded past target + w/2";
+  const Result<SkinSurface> fresh = buildSkinSurface(test::uvSphere(40, 90, 180));
+  ASSERT_TRUE(fresh);
+  EXPECT_FALSE(SkinDistanceField(*fresh, bounds).knownLowerBoundMm({0.0, 0.0, 45.0}))
+      << "no node known, no bound";
+  const FitStatistics known = measureFit(
+      *shell, *skin, [](const Eigen::Vector3d&) { return 2.0; }, 3.0, {}, &field);
+  EXPECT_EQ(known.meanMm, fit.meanMm);
+  EXPECT_EQ(known.p5Mm, fit.p5Mm);
+  EXPECT_EQ(known.p95Mm, fit.p95Mm);
+  EXPECT_EQ(known.minMm, fit.minMm);
+  EXPECT_EQ(known.maxMm, fit.maxMm);
+  EXPECT_EQ(known.innerAreaMm2, fit.innerAreaMm2);
+  EXPECT_EQ(known.fractionWithinTolerance, fit.fractionWithinTolerance);
+  // A NaN target leaves a face out with or without the field.
+  const auto lowerHalfOnly = [](const Eigen::Vector3d& p) {
+    return p.x() < 0.0 ? 2.0 : std::numeric_limits<double>::quiet_NaN();
+  };
+  const FitStatistics half = measureFit(*shell, *skin, lowerHalfOnly, 3.0);
+  const FitStatistics halfKnown = measureFit(*shell, *skin, lowerHalfOnly, 3.0, {}, &field);
+  EXPECT_NEAR(half.innerAreaMm2, 0.5 * fit.innerAreaMm2, 0.1 * fit.innerAreaMm2);
+  EXPECT_EQ(halfKnown.innerAreaMm2, half.innerAreaMm2);
+  EXPECT_EQ(halfKnown.meanMm, half.meanMm);
 }
 
 // A scan is rough: the samples carry ~1 mm of noise at 3–4 mm spacing (exofit simulate-scan's

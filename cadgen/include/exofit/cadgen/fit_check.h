@@ -25,12 +25,16 @@ using GapTarget = std::function<double(const Eigen::Vector3d& pointMm)>;
 // Fit statistics of `part` against `skin`: area-weighted mean, p5, p95, min, max of the gap
 // over the inner surface, and the share within tolerance. `thicknessMm` separates the inner
 // from the outer surface.
+// `known`, a field on `skin` (the part's own), spares the exact skin query of a face that is
+// certainly not inner: one where the target is NaN, or whose distance the field's known nodes
+// bound above target + w/2. The statistics are the same with it or without.
 FitStatistics measureFit(const Mesh& part, const SkinSurface& skin, const GapTarget& target,
-                         double thicknessMm, const FitOptions& options = {});
+                         double thicknessMm, const FitOptions& options = {},
+                         const SkinDistanceField* known = nullptr);
 
 // The part with per-vertex colours: on the inner surface blue where the gap is too small, green
 // within tolerance, red where too large; grey elsewhere (write it as PLY).
 Mesh gapMap(const Mesh& part, const SkinSurface& skin, const GapTarget& target, double thicknessMm,
-            const FitOptions& options = {});
+            const FitOptions& options = {}, const SkinDistanceField* known = nullptr);
 
 }  // namespace exofit::cadgen

@@ -191,6 +191,11 @@ class SkinDistanceField {
     return queries_.load() + (coarse_ ? coarse_->exactQueries() : 0);
   }
   double spacingMm() const { return spacing_; }
+  // A lower bound on the skin's exact signed distance at `pointMm`, from a node value already
+  // known (this field's or its skin's store; nothing is asked of the skin): the nearest node's
+  // value less its distance from the point, since a signed distance changes by no more than the
+  // distance moved. nullopt when that node's value is not known.
+  std::optional<double> knownLowerBoundMm(const Eigen::Vector3d& pointMm) const;
 
  private:
   // The lattice cell holding a point (its lowest node and the point's fraction across it);
