@@ -135,13 +135,14 @@ struct PackedBlocks {
   };
   std::string bytes;
   std::vector<Entry> table;        // capacity a power of two, at least twice the blocks
-  std::vector<std::size_t> order;  // heads ordered by rank
+  std::vector<std::size_t> order;  // heads in the file's order (keys() ranks them)
   long long values = 0;
 
+  static std::size_t hash(const BlockKey& key) { return BlockKeyHash{}(key); }
   const char* find(const BlockKey& key) const {
     if (table.empty()) return nullptr;
     const std::size_t mask = table.size() - 1;
-    for (std::size_t h = BlockKeyHash{}(key)&mask;; h = (h + 1) & mask) {
+    for (std::size_t h = hash(key) & mask;; h = (h + 1) & mask) {
       if (table[h].at == kEmpty) return nullptr;
       if (table[h].key == key) return bytes.data() + table[h].at;
     }
@@ -149,7 +150,7 @@ struct PackedBlocks {
   // Enters the block at `at` unless one of its key is there; false if it was.
   bool insert(const BlockKey& key, std::size_t at) {
     const std::size_t mask = table.size() - 1;
-    for (std::size_t h = BlockKeyHash{}(key)&mask;; h = (h + 1) & mask) {
+    for (std::size_t h = hash(key) & mask;; h = (h + 1) & mask) {
       if (table[h].at == kEmpty) {
         table[h] = {key, at};
         return true;
@@ -302,9 +303,6 @@ std::optional<long long> SkinNodeStore::adoptPacked(std::string bytes, std::size
     p.order.push_back(head);
     p.values += static_cast<long long>(valueCount(packedMask(p.bytes.data() + head)));
   }
-  std::sort(p.order.begin(), p.order.end(), [&](std::size_t a, std::size_t b) {
-    return rank(packedKey(p.bytes.data() + a)) < rank(packedKey(p.bytes.data() + b));
-  });
   return p.values;
 }
 
